@@ -1,0 +1,47 @@
+"""Command line: ``python -m engine {run,pack,crater,scene,show} ...``.
+
+Each subcommand lives with the module that does the work; this file only wires them up and
+turns :class:`engine.errors.InputError` (and argparse's own complaints) into one line on
+stderr with exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .errors import InputError
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, status 2, as argparse does, but without the usage dump
+        sys.stderr.write(f"error: {message}\n")
+        raise SystemExit(2)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from . import cli_run
+    p = _Parser(prog="python -m engine", description="Event-driven hard-disk simulator")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    cli_run.register(sub)
+    for modname in ("configs", "scenes"):
+        try:
+            mod = __import__(f"engine.{modname}", fromlist=["register"])
+        except ImportError:
+            continue
+        if hasattr(mod, "register"):
+            mod.register(sub)
+    return p
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except InputError as exc:
+        sys.stderr.write(f"error: {exc}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("interrupted: no output written\n")
+        return 130

@@ -1,0 +1,221 @@
+"""The state of a system of disks, its validation, and the state file.
+
+A :class:`State` is a small frozen record of plain arrays (structure of arrays), as jax-md
+keeps state: positions ``x, y`` at the state's ``time``, velocities ``vx, vy``, ``radius``,
+``mass`` and an optional integer ``species``; the box is ``box_width × box_height`` with
+reflecting walls (default), periodic boundaries, or no boundary at all (``open``, for two-body
+scattering, where a box would only add events nobody needs).
+
+State file (netCDF4, the project's stable interface)
+----------------------------------------------------
+dimension ``particle``; float64 variables ``x, y, vx, vy, radius, mass``; optional integer
+``species``; global attributes ``box_width``, ``box_height`` (default 1), ``time`` (default 0),
+``periodic`` (0 or 1, default 0) and, optionally, ``boundary`` (``walls``, ``periodic`` or
+``open``).  Run outputs add a per-disk ``collisions`` and run attributes, and stay valid inputs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError
+from .io import atomic_path
+
+BOUNDARIES = ("walls", "periodic", "open")
+REQUIRED = ("x", "y", "vx", "vy", "radius", "mass")
+
+#: Relative overlap (in units of σ = r_i + r_j) that validation still accepts as contact.
+#: Round-off in a prediction leaves touching pairs about 1e-16 σ apart; a state file that was
+#: written from a run must be readable again.
+OVERLAP_TOL = 1e-10
+
+
+@dataclasses.dataclass(frozen=True)
+class State:
+    x: np.ndarray
+    y: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    radius: np.ndarray
+    mass: np.ndarray
+    species: np.ndarray | None = None
+    box_width: float = 1.0
+    box_height: float = 1.0
+    time: float = 0.0
+    boundary: str = "walls"
+
+    @property
+    def n(self) -> int:
+        return int(self.x.shape[0])
+
+    @property
+    def periodic(self) -> bool:
+        return self.boundary == "periodic"
+
+    def kinetic_energy(self) -> float:
+        """E = Σ ½ m (vx² + vy²)."""
+        return float(0.5 * np.sum(self.mass * (self.vx**2 + self.vy**2)))
+
+    def replace(self, **changes) -> "State":
+        return dataclasses.replace(self, **changes)
+
+    def copy(self) -> "State":
+        return dataclasses.replace(
+            self,
+            **{k: np.array(getattr(self, k), copy=True) for k in REQUIRED},
+            species=None if self.species is None else np.array(self.species, copy=True),
+        )
+
+
+def make_state(x, y, vx, vy, radius, mass, species=None, box_width=1.0, box_height=1.0,
+               time=0.0, boundary="walls", check=True) -> State:
+    """Build a :class:`State` from array-likes (scalars broadcast) and validate it."""
+    x = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
+    n = x.shape[0]
+
+    def arr(a, name):
+        a = np.asarray(a, dtype=np.float64)
+        if a.ndim == 0:
+            a = np.full(n, float(a))
+        a = np.ascontiguousarray(a).reshape(-1)
+        if a.shape[0] != n:
+            raise InputError(f"variable '{name}' has {a.shape[0]} entries, 'x' has {n}")
+        return a
+
+    sp = None
+    if species is not None:
+        sp = np.asarray(species)
+        if sp.ndim == 0:
+            sp = np.full(n, int(sp))
+        sp = np.ascontiguousarray(sp, dtype=np.int32).reshape(-1)
+        if sp.shape[0] != n:
+            raise InputError(f"variable 'species' has {sp.shape[0]} entries, 'x' has {n}")
+    st = State(x, arr(y, "y"), arr(vx, "vx"), arr(vy, "vy"), arr(radius, "radius"),
+               arr(mass, "mass"), sp, float(box_width), float(box_height), float(time),
+               str(boundary))
+    if check:
+        validate(st)
+    return st
+
+
+def validate(st: State) -> None:
+    """Raise :class:`InputError` with one readable line if the state is not a valid start."""
+    if st.boundary not in BOUNDARIES:
+        raise InputError(f"boundary must be one of {', '.join(BOUNDARIES)}, got {st.boundary!r}")
+    if st.n == 0:
+        raise InputError("the state holds no disks")
+    for name in ("box_width", "box_height", "time"):
+        v = getattr(st, name)
+        if not math.isfinite(v):
+            raise InputError(f"{name} is {v}: it must be a finite number")
+    if st.box_width <= 0 or st.box_height <= 0:
+        raise InputError(f"box must have positive size, got {st.box_width} x {st.box_height}")
+    for name in REQUIRED:
+        a = getattr(st, name)
+        bad = ~np.isfinite(a)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise InputError(f"variable '{name}' is {a[i]} at disk {i}: every value must be finite")
+    for name in ("radius", "mass"):
+        a = getattr(st, name)
+        if (a <= 0).any():
+            i = int(np.flatnonzero(a <= 0)[0])
+            raise InputError(f"{name} of disk {i} is {a[i]}: it must be positive")
+    W, H = st.box_width, st.box_height
+    tol = 1e-12 * max(W, H)
+    if st.boundary == "walls":
+        out = ((st.x - st.radius < -tol) | (st.x + st.radius > W + tol)
+               | (st.y - st.radius < -tol) | (st.y + st.radius > H + tol))
+        if out.any():
+            i = int(np.flatnonzero(out)[0])
+            raise InputError(f"disk {i} at ({st.x[i]:.6g}, {st.y[i]:.6g}) with radius "
+                             f"{st.radius[i]:.6g} is outside the {W:g} x {H:g} box")
+    elif st.boundary == "periodic":
+        out = (st.x < 0) | (st.x >= W) | (st.y < 0) | (st.y >= H)
+        if out.any():
+            i = int(np.flatnonzero(out)[0])
+            raise InputError(f"disk {i} at ({st.x[i]:.6g}, {st.y[i]:.6g}) is outside the "
+                             f"periodic box [0, {W:g}) x [0, {H:g})")
+        if 2.0 * st.radius.max() * 2.0 > min(W, H):
+            raise InputError("periodic box too small: it must be wider than twice the largest "
+                             "contact distance")
+    from .grid import first_overlap  # local: grid imports numba, state I/O should not need it
+
+    i, j, gap = first_overlap(st.x, st.y, st.radius, W, H, st.boundary == "periodic",
+                              OVERLAP_TOL)
+    if i >= 0:
+        raise InputError(f"disks {i} and {j} overlap (distance {gap:.3g} of their contact "
+                         f"distance short)")
+
+
+# ----------------------------------------------------------------------------- state file
+
+def read_state(path, check=True) -> State:
+    """Read a state file; raise :class:`InputError` on a missing file or variable."""
+    import netCDF4
+
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"no such state file: {path}")
+    try:
+        ds = netCDF4.Dataset(path, "r")
+    except OSError as exc:
+        raise InputError(f"cannot read {path} as netCDF: {exc}") from None
+    with ds:
+        if "particle" not in ds.dimensions:
+            raise InputError(f"{path}: no dimension 'particle'")
+        data = {}
+        for name in REQUIRED:
+            if name not in ds.variables:
+                raise InputError(f"{path}: missing variable '{name}'")
+            data[name] = np.asarray(ds.variables[name][:].filled(np.nan)
+                                    if np.ma.isMaskedArray(ds.variables[name][:])
+                                    else ds.variables[name][:], dtype=np.float64)
+        species = None
+        if "species" in ds.variables:
+            species = np.asarray(ds.variables["species"][:], dtype=np.int32)
+        attrs = {k: ds.getncattr(k) for k in ds.ncattrs()}
+    periodic = int(attrs.get("periodic", 0))
+    boundary = str(attrs.get("boundary", "periodic" if periodic else "walls"))
+    if periodic and boundary != "periodic":
+        raise InputError(f"{path}: attribute periodic=1 contradicts boundary={boundary!r}")
+    return make_state(**data, species=species,
+                      box_width=float(attrs.get("box_width", 1.0)),
+                      box_height=float(attrs.get("box_height", 1.0)),
+                      time=float(attrs.get("time", 0.0)), boundary=boundary, check=check)
+
+
+def write_state(path, st: State, extra_vars: dict | None = None, attrs: dict | None = None):
+    """Write ``st`` as a state file, atomically; ``extra_vars`` are per-disk arrays."""
+    import netCDF4
+
+    with atomic_path(path, suffix=".nc") as tmp:
+        with netCDF4.Dataset(tmp, "w", format="NETCDF4") as ds:
+            ds.createDimension("particle", st.n)
+            units = {"x": "box length", "y": "box length", "vx": "box length / time unit",
+                     "vy": "box length / time unit", "radius": "box length",
+                     "mass": "mass unit"}
+            for name in REQUIRED:
+                v = ds.createVariable(name, "f8", ("particle",))
+                v[:] = getattr(st, name)
+                v.units = units[name]
+            if st.species is not None:
+                v = ds.createVariable("species", "i4", ("particle",))
+                v[:] = st.species
+            for name, arr in (extra_vars or {}).items():
+                arr = np.asarray(arr)
+                v = ds.createVariable(name, arr.dtype.str[1:], ("particle",))
+                v[:] = arr
+            ds.box_width = float(st.box_width)
+            ds.box_height = float(st.box_height)
+            ds.time = float(st.time)
+            ds.periodic = int(st.periodic)
+            ds.boundary = st.boundary
+            for k, val in (attrs or {}).items():
+                if isinstance(val, bool):
+                    val = int(val)
+                ds.setncattr(k, val)
