@@ -1,0 +1,80 @@
+"""Indexed binary min-heap: one pending event per disk.
+
+``hk[p]`` is the key (event time) at heap slot p, ``hd[p]`` the disk there and ``hpos[i]`` the
+slot of disk i, so a disk's key is raised or lowered in place in O(log N) and the heap holds
+exactly N entries however long the run: memory stays bounded, unlike a heap of events that
+grows with every prediction.  Keys sit next to each other in heap order, so a sift touches one
+cache line per level instead of chasing disk indices.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def heap_build(keys, hk, hd, hpos):
+    """Fill the heap with disks 0..N−1 and their keys, then heapify (Floyd, O(N))."""
+    n = keys.shape[0]
+    for i in range(n):
+        hk[i] = keys[i]
+        hd[i] = i
+        hpos[i] = i
+    for p in range(n // 2 - 1, -1, -1):
+        _sift_down(hk, hd, hpos, p)
+
+
+@njit(cache=True, inline="always")
+def _sift_up(hk, hd, hpos, p):
+    k = hk[p]
+    d = hd[p]
+    while p > 0:
+        q = (p - 1) >> 1
+        if hk[q] <= k:
+            break
+        hk[p] = hk[q]
+        hd[p] = hd[q]
+        hpos[hd[p]] = p
+        p = q
+    hk[p] = k
+    hd[p] = d
+    hpos[d] = p
+
+
+@njit(cache=True, inline="always")
+def _sift_down(hk, hd, hpos, p):
+    n = hk.shape[0]
+    k = hk[p]
+    d = hd[p]
+    while True:
+        c = 2 * p + 1
+        if c >= n:
+            break
+        if c + 1 < n and hk[c + 1] < hk[c]:
+            c += 1
+        if hk[c] >= k:
+            break
+        hk[p] = hk[c]
+        hd[p] = hd[c]
+        hpos[hd[p]] = p
+        p = c
+    hk[p] = k
+    hd[p] = d
+    hpos[d] = p
+
+
+@njit(cache=True, inline="always")
+def heap_update(hk, hd, hpos, i, key):
+    """Set disk i's key and restore heap order."""
+    p = hpos[i]
+    old = hk[p]
+    hk[p] = key
+    if key < old:
+        _sift_up(hk, hd, hpos, p)
+    elif key > old:
+        _sift_down(hk, hd, hpos, p)
+
+
+def heap_arrays(n):
+    return np.empty(n, np.float64), np.empty(n, np.int64), np.empty(n, np.int64)

@@ -1,0 +1,412 @@
+"""The event loop: local clocks, one pending event per disk, the grid, and the stop rules.
+
+State (a few arrays; one row per disk, so that a pair check reads one cache line per disk):
+
+``D`` float64 (N, 8)
+    X, Y, TREF: position of disk i at its own clock: at time t it is X + VX (t − TREF);
+    VX, VY, R, M; TLAST, the time of its last collision (TC model, collapse detection).
+``EV`` float64 (N, 3)
+    the pending events of disk i: PT its best pair, WT its wall hit, CT its cell crossing.
+    Its key in the heap is the earliest of the three.  Keeping the best pair apart from the
+    crossing lets a crossing scan only the cells that come into view.
+``K`` int64 (N, 10)
+    CNT velocity changes so far (an event with j is stale once CNT[j] has moved on), PJ the
+    partner of PT and PC = CNT[PJ] when it was predicted, WK the wall (0..3), CD the crossing
+    direction (0..3: −x, +x, −y, +y), CELL, LASTP the partner of the last pair collision (−1
+    after a wall hit), BURST consecutive inelastic collisions within ``collapse_gap``, COLL
+    pair collisions (reported), LARGE 1 for disks kept out of the cell lists.
+``LNK`` int64 (N, 2)
+    NXT, PRV: doubly linked cell lists, with ``head`` per cell.
+
+An event advances only the disks in it (O(1) work plus O(log N) in the heap); the seed
+paper's "move all particles forward" is O(N) per event.  ``sync`` brings everyone to one time
+and ``shift`` moves the time origin there, so t − TREF never loses digits to a large t.
+
+Last partners.  When round-off shows a pair touching and approaching (prediction 0) and
+the two collided with each other last, the pair is skipped: relative motion between events is
+a straight line, |Δx(t)|² is convex, and two disks that just collided cannot meet again before
+one of them changes velocity.  Without this, ξ = 0 (normal relative velocity 0 ± 1 ulp after
+contact) would collide the same pair again and again.
+
+Inelastic collapse (McNamara & Young 1994): without the TC model a few disks can collide
+infinitely often in finite time.  A disk whose ``collapse_count`` consecutive inelastic
+collisions each came within ``collapse_gap`` of the previous one stops the run with reason
+R_COLLAPSE instead of spinning.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .collide import pair_rule, restitution, wall_rule
+from .eventqueue import heap_build, heap_update
+from .grid import cell_of, list_insert, list_remove
+from .predict import INF, cross_time_1d, pair_time, wall_time_1d
+
+X, Y, VX, VY, TREF, R, M, TLAST = range(8)
+PT, WT, CT = range(3)
+CNT, PJ, PC, WK, CD, CELL, LASTP, BURST, COLL, LARGE = range(10)
+NXT, PRV = range(2)
+
+WALLS, PERIODIC, OPEN = 0, 1, 2
+R_TIME, R_CHUNK, R_PAIRS, R_ENERGY, R_NOEVENTS, R_COLLAPSE = range(6)
+REASONS = {R_TIME: "time", R_CHUNK: "chunk", R_PAIRS: "mean_collisions",
+           R_ENERGY: "energy_fraction", R_NOEVENTS: "no_events",
+           R_COLLAPSE: "inelastic_collapse"}
+C_EVENTS, C_PAIRS, C_WALLS, C_CROSS, C_STALE = range(5)
+P_W, P_H, P_WX, P_WY, P_XI, P_XIW, P_TC, P_GAP, P_RSMAX = range(9)
+Q_BOUNDARY, Q_GRID, Q_NX, Q_NY, Q_BURST = range(5)
+
+
+def allocate(n, ncell):
+    """The loop's arrays for n disks and ncell cells."""
+    D = np.zeros((n, 8))
+    EV = np.zeros((n, 3))
+    K = np.zeros((n, 10), np.int64)
+    LNK = np.zeros((n, 2), np.int64)
+    head = np.full(ncell, -1, np.int64)
+    return D, EV, K, LNK, head
+
+
+@njit(cache=True, inline="always")
+def _pair_at(i, j, t, sx, sy, D, K):
+    """Absolute time of the next contact of i (with TREF[i] == t) and the image j + (sx, sy)."""
+    dtj = t - D[j, TREF]
+    dx = D[j, X] + D[j, VX] * dtj + sx - D[i, X]
+    dy = D[j, Y] + D[j, VY] * dtj + sy - D[i, Y]
+    dt = pair_time(dx, dy, D[j, VX] - D[i, VX], D[j, VY] - D[i, VY], D[i, R] + D[j, R])
+    if dt == 0.0 and K[i, LASTP] == j and K[j, LASTP] == i:
+        return INF
+    return t + dt
+
+
+@njit(cache=True, inline="always")
+def _scan_block(i, cx0, cx1, cy0, cy1, t, best, bj, par, ipar, head, LNK, D, K):
+    """Best pair of i among cells [cx0, cx1] × [cy0, cy1], wrapped with their image shift."""
+    nx = ipar[Q_NX]
+    ny = ipar[Q_NY]
+    periodic = ipar[Q_BOUNDARY] == PERIODIC
+    for gx in range(cx0, cx1 + 1):
+        kx = 0
+        if gx < 0 or gx >= nx:
+            if not periodic:
+                continue
+            kx = gx // nx
+        for gy in range(cy0, cy1 + 1):
+            ky = 0
+            if gy < 0 or gy >= ny:
+                if not periodic:
+                    continue
+                ky = gy // ny
+            j = head[(gx - kx * nx) + nx * (gy - ky * ny)]
+            sx = kx * par[P_W]
+            sy = ky * par[P_H]
+            while j >= 0:
+                if j != i:
+                    tj = _pair_at(i, j, t, sx, sy, D, K)
+                    if tj < best:
+                        best = tj
+                        bj = j
+                j = LNK[j, NXT]
+    return best, bj
+
+
+@njit(cache=True, inline="always")
+def _scan_large(i, t, best, bj, large, par, ipar, D, K):
+    periodic = ipar[Q_BOUNDARY] == PERIODIC
+    for k in range(large.shape[0]):
+        j = large[k]
+        if j == i:
+            continue
+        sx = 0.0
+        sy = 0.0
+        if periodic:
+            dtj = t - D[j, TREF]
+            sx = -par[P_W] * np.round((D[j, X] + D[j, VX] * dtj - D[i, X]) / par[P_W])
+            sy = -par[P_H] * np.round((D[j, Y] + D[j, VY] * dtj - D[i, Y]) / par[P_H])
+        tj = _pair_at(i, j, t, sx, sy, D, K)
+        if tj < best:
+            best = tj
+            bj = j
+    return best, bj
+
+
+@njit(cache=True, inline="always")
+def _predict(i, t, full, cdir, par, ipar, head, large, D, EV, K, LNK):
+    """Predict disk i's events from time t (TREF[i] == t); return its new heap key.
+
+    ``full`` False after a crossing in direction ``cdir`` whose stored best pair is still
+    valid: only the row or column of cells that came into view is scanned (and the large
+    disks, which do not see a small one entering their reach).
+    """
+    if ipar[Q_GRID]:
+        nx = ipar[Q_NX]
+        ny = ipar[Q_NY]
+        cx = K[i, CELL] % nx
+        cy = K[i, CELL] // nx
+        if full:
+            best = INF
+            bj = -1
+            if K[i, LARGE]:
+                rx = int(math.ceil((D[i, R] + par[P_RSMAX]) / par[P_WX]))
+                ry = int(math.ceil((D[i, R] + par[P_RSMAX]) / par[P_WY]))
+                x0, x1, y0, y1 = cx - rx, cx + rx, cy - ry, cy + ry
+            else:
+                x0, x1, y0, y1 = cx - 1, cx + 1, cy - 1, cy + 1
+        else:
+            best = EV[i, PT]
+            bj = K[i, PJ]
+            if cdir == 0:
+                x0, x1, y0, y1 = cx - 1, cx - 1, cy - 1, cy + 1
+            elif cdir == 1:
+                x0, x1, y0, y1 = cx + 1, cx + 1, cy - 1, cy + 1
+            elif cdir == 2:
+                x0, x1, y0, y1 = cx - 1, cx + 1, cy - 1, cy - 1
+            else:
+                x0, x1, y0, y1 = cx - 1, cx + 1, cy + 1, cy + 1
+        best, bj = _scan_block(i, x0, x1, y0, y1, t, best, bj, par, ipar, head, LNK, D, K)
+        best, bj = _scan_large(i, t, best, bj, large, par, ipar, D, K)
+        tx, sx = cross_time_1d(D[i, X], D[i, VX], cx, par[P_WX])
+        ty, sy = cross_time_1d(D[i, Y], D[i, VY], cy, par[P_WY])
+        if ipar[Q_BOUNDARY] == WALLS:
+            # the outer cells have no boundary to cross: the wall comes first
+            if (sx > 0 and cx == nx - 1) or (sx < 0 and cx == 0):
+                tx = INF
+            if (sy > 0 and cy == ny - 1) or (sy < 0 and cy == 0):
+                ty = INF
+        if tx <= ty:
+            EV[i, CT] = t + tx
+            K[i, CD] = 0 if sx < 0 else 1
+        else:
+            EV[i, CT] = t + ty
+            K[i, CD] = 2 if sy < 0 else 3
+    else:
+        best = INF
+        bj = -1
+        for j in range(D.shape[0]):
+            if j != i:
+                tj = _pair_at(i, j, t, 0.0, 0.0, D, K)
+                if tj < best:
+                    best = tj
+                    bj = j
+        EV[i, CT] = INF
+    EV[i, PT] = best
+    K[i, PJ] = bj
+    K[i, PC] = K[bj, CNT] if bj >= 0 else 0
+    if ipar[Q_BOUNDARY] == WALLS:
+        tx, sx = wall_time_1d(D[i, X], D[i, VX], D[i, R], 0.0, par[P_W])
+        ty, sy = wall_time_1d(D[i, Y], D[i, VY], D[i, R], 0.0, par[P_H])
+        if tx <= ty:
+            EV[i, WT] = t + tx
+            K[i, WK] = sx
+        else:
+            EV[i, WT] = t + ty
+            K[i, WK] = 2 + sy
+    else:
+        EV[i, WT] = INF
+    return min(EV[i, PT], EV[i, WT], EV[i, CT])
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def setup(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, keys):
+    """Build the cell lists, predict every disk and build the heap.  All clocks at 0."""
+    n = D.shape[0]
+    head[:] = -1
+    nx = ipar[Q_NX]
+    for i in range(n):
+        D[i, TREF] = 0.0
+        K[i, LASTP] = -1
+        if ipar[Q_GRID]:
+            cx, cy = cell_of(D[i, X], D[i, Y], par[P_WX], par[P_WY], nx, ipar[Q_NY])
+            K[i, CELL] = cx + nx * cy
+            if not K[i, LARGE]:
+                list_insert(head, LNK, K[i, CELL], i)
+    for i in range(n):
+        keys[i] = _predict(i, 0.0, True, 0, par, ipar, head, large, D, EV, K, LNK)
+    heap_build(keys, hk, hd, hpos)
+
+
+@njit(cache=True, inline="always")
+def _burst(k, t, gap, nburst, D, K):
+    """Count an inelastic collision of disk k at t; True when it signals collapse."""
+    if t - D[k, TLAST] < gap:
+        K[k, BURST] += 1
+        return K[k, BURST] >= nburst
+    K[k, BURST] = 0
+    return False
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst,
+            t_stop, max_events, target_pairs, e_target):
+    """Process events in time order until a stop rule holds; return the reason code.
+
+    Stops before any event later than ``t_stop`` (R_TIME), after ``max_events`` events
+    (R_CHUNK), once ``ctr[C_PAIRS] >= target_pairs`` (R_PAIRS), once the kinetic energy
+    ``fst[1]`` falls to ``e_target`` (R_ENERGY), when no event is left (R_NOEVENTS) or on
+    inelastic collapse (R_COLLAPSE).  ``fst[0]`` is the time of the last event.
+    """
+    xi = par[P_XI]
+    xiw = par[P_XIW]
+    tc = par[P_TC]
+    gap = par[P_GAP]
+    nburst = ipar[Q_BURST]
+    periodic = ipar[Q_BOUNDARY] == PERIODIC
+    W = par[P_W]
+    H = par[P_H]
+    nx = ipar[Q_NX]
+    ny = ipar[Q_NY]
+    energy = fst[1]
+    done = 0
+    reason = R_CHUNK
+    while done < max_events:
+        t = hk[0]
+        if t == INF:
+            reason = R_NOEVENTS
+            break
+        if t > t_stop:
+            reason = R_TIME
+            break
+        i = hd[0]
+        done += 1
+        fst[0] = t
+        D[i, X] += D[i, VX] * (t - D[i, TREF])
+        D[i, Y] += D[i, VY] * (t - D[i, TREF])
+        D[i, TREF] = t
+        j = -1              # second disk to predict again, if any
+        full = True         # full prediction, or only the cells a crossing brought in view
+        cdir = 0
+        stop = -1
+        if EV[i, PT] <= EV[i, WT] and EV[i, PT] <= EV[i, CT]:
+            j = K[i, PJ]
+            if K[j, CNT] != K[i, PC]:
+                ctr[C_STALE] += 1
+                j = -1
+            else:
+                D[j, X] += D[j, VX] * (t - D[j, TREF])
+                D[j, Y] += D[j, VY] * (t - D[j, TREF])
+                D[j, TREF] = t
+                dx = D[j, X] - D[i, X]
+                dy = D[j, Y] - D[i, Y]
+                if periodic:
+                    dx -= W * np.round(dx / W)
+                    dy -= H * np.round(dy / H)
+                e = restitution(t, D[i, TLAST], D[j, TLAST], xi, tc)
+                vxi, vyi, vxj, vyj, de = pair_rule(dx, dy, D[i, VX], D[i, VY], D[j, VX],
+                                                   D[j, VY], D[i, M], D[j, M], e)
+                D[i, VX] = vxi
+                D[i, VY] = vyi
+                D[j, VX] = vxj
+                D[j, VY] = vyj
+                K[i, CNT] += 1
+                K[j, CNT] += 1
+                K[i, COLL] += 1
+                K[j, COLL] += 1
+                K[i, LASTP] = j
+                K[j, LASTP] = i
+                ctr[C_PAIRS] += 1
+                if e < 1.0:
+                    energy += de
+                    c1 = _burst(i, t, gap, nburst, D, K)
+                    c2 = _burst(j, t, gap, nburst, D, K)
+                    if c1 or c2:
+                        stop = R_COLLAPSE
+                    elif energy <= e_target:
+                        stop = R_ENERGY
+                D[i, TLAST] = t
+                D[j, TLAST] = t
+                if stop < 0 and ctr[C_PAIRS] >= target_pairs:
+                    stop = R_PAIRS
+        elif EV[i, WT] <= EV[i, CT]:
+            w = K[i, WK]
+            e = xiw if t - D[i, TLAST] >= tc else 1.0
+            if w < 2:
+                vn, vt, de = wall_rule(D[i, VX], D[i, VY], D[i, M], e)
+                D[i, VX] = vn
+                D[i, VY] = vt
+            else:
+                vn, vt, de = wall_rule(D[i, VY], D[i, VX], D[i, M], e)
+                D[i, VY] = vn
+                D[i, VX] = vt
+            K[i, CNT] += 1
+            K[i, LASTP] = -1
+            ctr[C_WALLS] += 1
+            if e < 1.0:
+                energy += de
+                if _burst(i, t, gap, nburst, D, K):
+                    stop = R_COLLAPSE
+                elif energy <= e_target:
+                    stop = R_ENERGY
+            D[i, TLAST] = t
+        else:
+            ctr[C_CROSS] += 1
+            cdir = K[i, CD]
+            c = K[i, CELL]
+            cx = c % nx
+            cy = c // nx
+            large_i = K[i, LARGE] != 0
+            if not large_i:
+                list_remove(head, LNK, c, i)
+            if cdir == 0:
+                cx -= 1
+                if cx < 0:
+                    cx = nx - 1
+                    D[i, X] += W
+            elif cdir == 1:
+                cx += 1
+                if cx >= nx:
+                    cx = 0
+                    D[i, X] -= W
+            elif cdir == 2:
+                cy -= 1
+                if cy < 0:
+                    cy = ny - 1
+                    D[i, Y] += H
+            else:
+                cy += 1
+                if cy >= ny:
+                    cy = 0
+                    D[i, Y] -= H
+            c = cx + nx * cy
+            K[i, CELL] = c
+            if not large_i:
+                list_insert(head, LNK, c, i)
+            p = K[i, PJ]
+            full = large_i or (p >= 0 and K[p, CNT] != K[i, PC])
+        # predict the disks of this event again (one site, so the inlined body exists once)
+        for q in range(2):
+            k = i if q == 0 else j
+            if k < 0:
+                break
+            key = _predict(k, t, full, cdir, par, ipar, head, large, D, EV, K, LNK)
+            heap_update(hk, hd, hpos, k, key)
+        if stop >= 0:
+            reason = stop
+            break
+    ctr[C_EVENTS] += done
+    fst[1] = energy
+    return reason
+
+
+@njit(cache=True)
+def sync(t, D):
+    """Bring every disk to time t (same trajectories, so pending events stay valid)."""
+    for i in range(D.shape[0]):
+        D[i, X] += D[i, VX] * (t - D[i, TREF])
+        D[i, Y] += D[i, VY] * (t - D[i, TREF])
+        D[i, TREF] = t
+
+
+@njit(cache=True)
+def shift(t0, D, EV, hk):
+    """Move the time origin to t0: every stored time minus t0 (heap order is unchanged)."""
+    for i in range(D.shape[0]):
+        D[i, TREF] -= t0
+        D[i, TLAST] -= t0
+        EV[i, PT] -= t0
+        EV[i, WT] -= t0
+        EV[i, CT] -= t0
+        hk[i] -= t0
