@@ -7,7 +7,8 @@ Public API::
 
 Numba's on-disk cache keys a function on its own file only, so an edit to ``predict.py`` would
 not recompile the loop that inlines it.  Before numba is imported we point ``NUMBA_CACHE_DIR``
-at a folder named by a hash of every engine source, so any edit gets a fresh cache.
+at a folder named by a hash of every engine module that holds numba kernels, so an edit to
+any of them gets a fresh cache (edits to pure-Python modules such as the scenes do not).
 """
 
 from __future__ import annotations
@@ -22,11 +23,16 @@ _HERE = Path(__file__).resolve().parent
 
 
 def source_hash() -> str:
-    """SHA-256 (first 12 hex digits) over the engine's Python sources, in name order."""
+    """SHA-256 (first 12 hex digits) over the engine's kernel modules, in name order.
+
+    A kernel module is one that imports numba; the hash also covers this file.
+    """
     h = hashlib.sha256()
     for p in sorted(_HERE.glob("*.py")):
-        h.update(p.name.encode())
-        h.update(p.read_bytes())
+        src = p.read_bytes()
+        if b"numba" in src or p.name == "__init__.py":
+            h.update(p.name.encode())
+            h.update(src)
     return h.hexdigest()[:12]
 
 
