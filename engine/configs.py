@@ -27,9 +27,11 @@ d_ij − σ_ij ≥ 5e-4 σ_ij (and every wall gap ≥ 5e-4 r_i).  Below jamming 
 energy; a minimisation that ends force-balanced with overlaps left is jammed and starts again
 from new random centres (at most ``DENSE_ATTEMPTS`` times).  Bidisperse 1:1.4 disks jam near
 φ_J ≈ 0.84 in periodic boxes (O'Hern et al. 2003) and lower against walls, so requests above
-``DENSE_PHI_MAX = 0.84`` are refused; between about 0.82 and 0.84 success depends on N and the
-sizes (measured with walls: 1:1.4 disks reach 0.83 at N = 10⁴ but jam below 0.82 at N ≤ 300),
-and a request that cannot be met ends with a "jammed" or time-budget error.  Forces use a cell
+``DENSE_PHI_MAX = 0.84`` are refused.  Between about 0.82 and 0.84 success depends on N and
+the sizes (measured in the unit box with walls, 1:1.4 half and half: N = 10⁴ reaches 0.83 but
+not 0.84, N = 1000 reaches 0.82 but not 0.83, N ≤ 300 jams at 0.82; equal disks, which partly
+crystallise, reach 0.84 from N = 300 on), and a request that cannot be met ends with a
+"jammed" or time-budget error.  Forces use a cell
 list (counting sort by cell, each pair once).  The result is a random packing at the requested
 φ; it is *not* RSA-distributed.  Walls only: periodic packings are not made here.
 
@@ -85,17 +87,17 @@ provenance (request, radii, generator, method statistics, ``engine.__version__``
 Usage
 -----
 ``python -m engine pack --n 1000 --phi 0.5 --region 0,1,0,0.5 --method rsa --seed 1 --out
-bed.nc`` places 1000 equal disks at φ = 0.5 in the lower half of the unit box by RSA.  Options: ``--box W,H``;
-``--size-ratio 1.4 --fraction-large 0.5`` for two sizes; ``--mass 1 --mass-ratio 4
---fraction-heavy 0.5`` for two masses, ``--assign random|alternating``; ``--velocities
-rest|speed|maxwell`` with ``--v0`` or ``--kT``; ``--method auto|rsa|dense``; ``--time-budget
-SECONDS`` (default 120).  ``python -m engine pack --n 10000 --phi 0.8 --size-ratio 1.4
---method dense --seed 1 --out dense.nc`` makes a dense bidisperse packing.  ``python -m engine
-crater --bed bed.nc --mass 25 --radius-ratio 5 --v0 5 --out crater.nc`` adds the seed's
-projectile (mass M, radius R = ratio × bed radius) at (0.5, 0.75) moving down at v0; ``--n
-1000 --seed 1`` instead of ``--bed`` loads the bed from the cache (``--cache-root``, default
-``results/packings``) or makes it there first.  Bad requests exit with status 2 and one line
-``error: ...`` and write nothing.
+bed.nc`` places 1000 equal disks at φ = 0.5 in the lower half of the unit box by RSA.
+Options: ``--box W,H``; ``--size-ratio 1.4 --fraction-large 0.5`` for two sizes; ``--mass 1
+--mass-ratio 4 --fraction-heavy 0.5`` for two masses; ``--assign random|alternating``;
+``--velocities rest|speed|maxwell`` with ``--v0`` or ``--kT``; ``--method auto|rsa|dense``;
+``--time-budget SECONDS`` (default 120).  ``python -m engine pack --n 10000 --phi 0.8
+--size-ratio 1.4 --method dense --seed 1 --out dense.nc`` makes a dense bidisperse packing.
+``python -m engine crater --bed bed.nc --mass 25 --radius-ratio 5 --v0 5 --out crater.nc``
+adds the seed's projectile (mass M, radius R = ratio × bed radius, or ``--radius R``) at
+(0.5, 0.75) moving down at v0; ``--n 1000 --seed 1`` instead of ``--bed`` takes the bed from
+the cache (``--cache-root``, default ``results/packings``), making it there first if needed.
+A bad request exits with status 2 after one line ``error: ...`` and writes nothing.
 """
 
 from __future__ import annotations
@@ -678,8 +680,8 @@ def dense_positions(radius, region, rng, time_budget=DEFAULT_TIME_BUDGET, t_star
         jammed += 1
     raise InputError(
         f"dense packing of {n} disks jammed in all {DENSE_ATTEMPTS} attempts (force balance with "
-        "overlaps left): phi is at or above the jamming density of this system (lower with "
-        "walls and few disks); lower --phi, use more disks, or a wider size ratio")
+        "overlaps left): phi is at or above the jamming density of this system, which walls "
+        "lower the more the fewer disks there are; lower --phi or use more disks")
 
 
 def initial_velocities(kind, mass, rng, v0=1.0, kT=1.0):

@@ -1,0 +1,49 @@
+"""The packing cache: ``results/packings/<name>.nc``, each made by ``python -m engine pack``.
+
+Other rules ask for a packing by its file name, built with engine.configs, for instance::
+
+    from engine import configs
+    rule crater_run:
+        input: bed=configs.crater_bed_path(1000, seed=1)
+        # = results/packings/n1000_phi0.5_region0-1-0-0.5_rsa_seed1.nc
+
+or ``configs.packing_path("results/packings", n, phi, region, method, seed, **options)``.
+The name says everything that made the file, and engine.configs.pack_cli_args reads it back
+into the arguments of ``pack``, so this one rule makes every name those functions produce
+(a name not in canonical form is refused when the job is planned).
+"""
+
+import shlex
+
+from engine import configs as _packings
+
+_PACKING = "n{n}_phi{phi}_region{region}_{method}_seed{seed}{extra}"
+
+
+def _packing_minutes(wildcards, attempt=1):
+    # measured: 1e4 disks at phi 0.8 take seconds; leave room for slow nodes and retries
+    n = int(wildcards.n)
+    return attempt * (10 + n // 5000)
+
+
+rule packing:
+    output:
+        "results/packings/" + _PACKING + ".nc",
+    log:
+        "results/logs/packings/" + _PACKING + ".log",
+    wildcard_constraints:
+        n=r"[0-9]+",
+        phi=r"[0-9.]+",
+        region=r"[0-9.]+-[0-9.]+-[0-9.]+-[0-9.]+",
+        method=r"rsa|dense",
+        seed=r"[0-9]+",
+        extra=r"(_[a-z]+[0-9.x]*)*",
+    params:
+        args=lambda wildcards, output: shlex.join(_packings.pack_cli_args(output[0])),
+        # stop with a clear message before the scheduler would kill the job
+        budget=lambda wildcards, resources: int(resources.runtime * 60 * 0.8),
+    resources:
+        runtime=_packing_minutes,
+        mem_mb=lambda wildcards: 1000 + int(wildcards.n) // 2000,
+    shell:
+        "python -m engine pack {params.args} --time-budget {params.budget} > {log} 2>&1"
