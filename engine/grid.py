@@ -54,11 +54,16 @@ def plan_grid(radius, box_width, box_height, boundary, cell_factor=None, use_gri
     large = d > thresh
     d_small = float(d[~large].max())
     w = max(alpha * spacing, d_small) * (1.0 + 1e-9)
+    if boundary == "periodic":
+        # a periodic grid needs 3 cells per side (else a neighbour is its own image); few
+        # disks would ask for wider cells, but any width down to d_small is correct
+        w = max(min(w, box_width / 3.0, box_height / 3.0), d_small * (1.0 + 1e-9))
     nx = max(1, int(box_width // w))
     ny = max(1, int(box_height // w))
     if boundary == "periodic" and (nx < 3 or ny < 3):
         raise InputError(f"periodic box {box_width:g} x {box_height:g} is too small for disks "
-                         f"of diameter {d_small:g}: it needs 3 cells per side")
+                         f"of diameter {d_small:g}: a periodic box must be at least 3 "
+                         f"diameters wide")
     return True, nx, ny, large
 
 

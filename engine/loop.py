@@ -264,11 +264,11 @@ def advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst,
     reason = R_CHUNK
     while done < max_events:
         t = hk[0]
-        if t == INF:
-            reason = R_NOEVENTS
-            break
         if t > t_stop:
             reason = R_TIME
+            break
+        if t == INF:
+            reason = R_NOEVENTS
             break
         i = hd[0]
         done += 1

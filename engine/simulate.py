@@ -213,10 +213,9 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
                                  f"E/E0 = {fst[1] / energy0 if energy0 else 0:.4g}   ")
                 sys.stderr.flush()
             continue
-        if code == L.R_NOEVENTS and until_time is not None:
-            # nothing more will happen: the state at until_time is the current one, moved
-            rebase(t_end)
-            reason = "time"
+        if code == L.R_NOEVENTS and (t_end < math.inf or k_sample < sample_times.size):
+            # nothing more will happen: later states are this one moved on, and the loop
+            # reaches the remaining sample times and until_time through R_TIME
             continue
         reason = L.REASONS[code]
     wall_seconds = _time.perf_counter() - tw
