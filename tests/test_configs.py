@@ -6,9 +6,7 @@ Geometry is checked independently of the module's own grid check: every pair by 
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -285,19 +283,9 @@ def test_jammed_request_is_refused():
 
 # ----------------------------------------------------------------------------- command line
 
-# engine/cli.py imports engine.cli_run (the run subcommand).  Until that exists, stand in for
-# it with an empty module so that the pack and crater subcommands can be tested.
-_STUB = ("import sys, types; sys.modules['engine.cli_run'] = types.SimpleNamespace("
-         "register=lambda sub: None); from engine.cli import main; sys.exit(main(sys.argv[1:]))")
-
-
-def run_cli(*args, cwd=None):
-    if importlib.util.find_spec("engine.cli_run") is not None:
-        cmd = [sys.executable, "-m", "engine", *args]
-    else:
-        cmd = [sys.executable, "-c", _STUB, *args]
-    return subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, timeout=300,
-                          env={**os.environ, "PYTHONUNBUFFERED": "1"})
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "engine", *args], capture_output=True,
+                          text=True, timeout=300)
 
 
 def test_cli_pack_and_bad_request(tmp_path):
