@@ -44,7 +44,7 @@ from numba import njit
 from .collide import pair_rule, restitution, wall_rule
 from .eventqueue import heap_build, heap_update
 from .grid import cell_of, list_insert, list_remove
-from .predict import INF, cross_time_1d, pair_time, wall_time_1d
+from .predict import INF, cross_time_1d, pair_time_within, wall_time_1d
 
 X, Y, VX, VY, TREF, R, M, TLAST = range(8)
 PT, WT, CT = range(3)
@@ -72,12 +72,14 @@ def allocate(n, ncell):
 
 
 @njit(cache=True, inline="always")
-def _pair_at(i, j, t, sx, sy, D, K):
-    """Absolute time of the next contact of i (with TREF[i] == t) and the image j + (sx, sy)."""
+def _pair_at(i, j, t, sx, sy, best, D, K):
+    """Absolute time of the next contact of i (TREF[i] == t) and the image j + (sx, sy), if
+    it comes before ``best``; else inf."""
     dtj = t - D[j, TREF]
     dx = D[j, X] + D[j, VX] * dtj + sx - D[i, X]
     dy = D[j, Y] + D[j, VY] * dtj + sy - D[i, Y]
-    dt = pair_time(dx, dy, D[j, VX] - D[i, VX], D[j, VY] - D[i, VY], D[i, R] + D[j, R])
+    dt = pair_time_within(dx, dy, D[j, VX] - D[i, VX], D[j, VY] - D[i, VY],
+                          D[i, R] + D[j, R], best - t)
     if dt == 0.0 and K[i, LASTP] == j and K[j, LASTP] == i:
         return INF
     return t + dt
@@ -106,7 +108,7 @@ def _scan_block(i, cx0, cx1, cy0, cy1, t, best, bj, par, ipar, head, LNK, D, K):
             sy = ky * par[P_H]
             while j >= 0:
                 if j != i:
-                    tj = _pair_at(i, j, t, sx, sy, D, K)
+                    tj = _pair_at(i, j, t, sx, sy, best, D, K)
                     if tj < best:
                         best = tj
                         bj = j
@@ -127,7 +129,7 @@ def _scan_large(i, t, best, bj, large, par, ipar, D, K):
             dtj = t - D[j, TREF]
             sx = -par[P_W] * np.round((D[j, X] + D[j, VX] * dtj - D[i, X]) / par[P_W])
             sy = -par[P_H] * np.round((D[j, Y] + D[j, VY] * dtj - D[i, Y]) / par[P_H])
-        tj = _pair_at(i, j, t, sx, sy, D, K)
+        tj = _pair_at(i, j, t, sx, sy, best, D, K)
         if tj < best:
             best = tj
             bj = j
@@ -188,7 +190,7 @@ def _predict(i, t, full, cdir, par, ipar, head, large, D, EV, K, LNK):
         bj = -1
         for j in range(D.shape[0]):
             if j != i:
-                tj = _pair_at(i, j, t, 0.0, 0.0, D, K)
+                tj = _pair_at(i, j, t, 0.0, 0.0, best, D, K)
                 if tj < best:
                     best = tj
                     bj = j

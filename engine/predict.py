@@ -41,6 +41,29 @@ def pair_time(dx, dy, dvx, dvy, sigma):
 
 
 @njit(cache=True, inline="always")
+def pair_time_within(dx, dy, dvx, dvy, sigma, horizon):
+    """:func:`pair_time` when it is below ``horizon``, else inf.
+
+    The root satisfies t = c/(−b + √d) ≥ c/(−2b) because √d ≤ −b when c > 0, so a pair with
+    c ≥ −2b·horizon cannot beat the best event found so far and the square root and the
+    division are skipped.  Most candidates in a neighbourhood scan end here.
+    """
+    b = dx * dvx + dy * dvy
+    if b >= 0.0:
+        return INF
+    c = dx * dx + dy * dy - sigma * sigma
+    if c <= 0.0:
+        return 0.0
+    if c >= -2.0 * b * horizon:
+        return INF
+    a = dvx * dvx + dvy * dvy
+    d = b * b - a * c
+    if d <= 0.0:
+        return INF
+    return c / (-b + math.sqrt(d))
+
+
+@njit(cache=True, inline="always")
 def wall_time_1d(x, v, r, lo, hi):
     """Delay until a disk of radius r at x moving at v touches the wall at lo or hi.
 
