@@ -6,10 +6,11 @@ cells.  In a dilute gas that width is far below the spacing between disks: at th
 (N = 1000, r = 0.001, φ ≈ 0.003) diameter-sized cells make a disk cross ~90 cells between
 collisions.  The width is therefore
 
-    w = max(α · s, d_small),   s = √(W·H/N) (mean spacing),   d_small = largest small diameter,
+    w = max(min(λ/2, 2 s), d_small),   λ = 1/(√8 n d) (mean free path),  s = √(W·H/N),
 
-with α (``cell_factor``) measured in ``benchmarks/bench_engine.py``.  Disks wider than
-max(α s, 2 × median diameter) are *large*: they stay out of the cell lists, sit in a short list
+d_small the largest small diameter, a rule measured in ``benchmarks/bench_engine.py``; a
+``cell_factor`` α overrides it with w = max(α s, d_small).  Disks wider than
+max(w, 2 × median diameter) are *large*: they stay out of the cell lists, sit in a short list
 that every small disk checks, and themselves check the cells that their disk plus one small
 diameter covers; so a projectile 25× the bed's radius does not force 25×-wide cells on the bed.
 
@@ -49,11 +50,19 @@ def plan_grid(radius, box_width, box_height, boundary, cell_factor=None, use_gri
     if not use_grid:
         return False, 1, 1, np.zeros(n, np.bool_)
     d = 2.0 * radius
+    d_med = float(np.median(d))
     spacing = math.sqrt(box_width * box_height / n)
-    thresh = max(alpha * spacing, 2.0 * float(np.median(d)))
+    if cell_factor is None:
+        # half a mean free path λ = 1/(√8 n d) (Chapman–Enskog, dilute 2D gas), at most two
+        # spacings: measured best at φ = 0.003 … 0.3 (benchmarks/bench_engine.py)
+        mfp = box_width * box_height / (math.sqrt(8.0) * n * d_med)
+        target = min(0.5 * mfp, 2.0 * spacing)
+    else:
+        target = alpha * spacing
+    thresh = max(target, 2.0 * d_med)
     large = d > thresh
     d_small = float(d[~large].max())
-    w = max(alpha * spacing, d_small) * (1.0 + 1e-9)
+    w = max(target, d_small) * (1.0 + 1e-9)
     if boundary == "periodic":
         # a periodic grid needs 3 cells per side (else a neighbour is its own image); few
         # disks would ask for wider cells, but any width down to d_small is correct
