@@ -77,4 +77,4 @@ def heap_update(hk, hd, hpos, i, key):
 
 
 def heap_arrays(n):
-    return np.empty(n, np.float64), np.empty(n, np.int64), np.empty(n, np.int64)
+    return np.empty(n, np.float64), np.empty(n, np.int32), np.empty(n, np.int32)

@@ -9,13 +9,13 @@ State (a few arrays; one row per disk, so that a pair check reads one cache line
     the pending events of disk i: PT its best pair, WT its wall hit, CT its cell crossing.
     Its key in the heap is the earliest of the three.  Keeping the best pair apart from the
     crossing lets a crossing scan only the cells that come into view.
-``K`` int64 (N, 10)
+``K`` int32 (N, 10)
     CNT velocity changes so far (an event with j is stale once CNT[j] has moved on), PJ the
     partner of PT and PC = CNT[PJ] when it was predicted, WK the wall (0..3), CD the crossing
     direction (0..3: −x, +x, −y, +y), CELL, LASTP the partner of the last pair collision (−1
     after a wall hit), BURST consecutive inelastic collisions within ``collapse_gap``, COLL
     pair collisions (reported), LARGE 1 for disks kept out of the cell lists.
-``LNK`` int64 (N, 2)
+``LNK`` int32 (N, 2)
     NXT, PRV: doubly linked cell lists, with ``head`` per cell.
 
 An event advances only the disks in it (O(1) work plus O(log N) in the heap); the seed
@@ -65,9 +65,9 @@ def allocate(n, ncell):
     """The loop's arrays for n disks and ncell cells."""
     D = np.zeros((n, 8))
     EV = np.zeros((n, 3))
-    K = np.zeros((n, 10), np.int64)
-    LNK = np.zeros((n, 2), np.int64)
-    head = np.full(ncell, -1, np.int64)
+    K = np.zeros((n, 10), np.int32)
+    LNK = np.zeros((n, 2), np.int32)
+    head = np.full(ncell, -1, np.int32)
     return D, EV, K, LNK, head
 
 

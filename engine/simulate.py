@@ -133,7 +133,7 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
     par = np.array([W, H, W / nx, H / ny, xi, xi_wall, tc, COLLAPSE_GAP * t_scale,
                     float(state.radius[~large_mask].max())], np.float64)
     ipar = np.array([bnd, int(grid), nx, ny, COLLAPSE_COUNT], np.int64)
-    large = np.flatnonzero(large_mask).astype(np.int64)
+    large = np.flatnonzero(large_mask).astype(np.int32)
     hk, hd, hpos = heap_arrays(n)
     ctr = np.zeros(5, np.int64)
     fst = np.array([0.0, energy0])
@@ -222,7 +222,7 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
     if show:
         sys.stderr.write("\n")
     final = _snapshot(state, D, origin)
-    return RunResult(final, K[:, L.COLL].copy(), int(ctr[L.C_EVENTS]), int(ctr[L.C_PAIRS]),
+    return RunResult(final, K[:, L.COLL].astype(np.int64), int(ctr[L.C_EVENTS]), int(ctr[L.C_PAIRS]),
                      int(ctr[L.C_WALLS]), int(ctr[L.C_CROSS]), int(ctr[L.C_STALE]), energy0,
                      final.kinetic_energy(), wall_seconds, compile_seconds, reason,
                      (nx, ny, int(large.size)) if grid else (0, 0, 0))
@@ -256,7 +256,7 @@ def _warm():
     par = np.array([1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 1e-12, 0.05])
     ipar = np.array([L.WALLS, 0, 1, 1, 100], np.int64)
     hk, hd, hpos = heap_arrays(n)
-    large = np.zeros(0, np.int64)
+    large = np.zeros(0, np.int32)
     L.setup(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, np.empty(D.shape[0]))
     L.advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, np.zeros(5, np.int64),
               np.zeros(2), 1.0, 10, 1 << 60, -1.0)
