@@ -1,0 +1,218 @@
+"""Merge scene files: ensemble members along ``member``, sweep points along their parameters.
+
+Every scene file records each parameter as a global attribute (engine.scenes), so a file's
+place in a sweep is read from the file itself, never from its name::
+
+    from engine.merge import merge_members, merge_sweep, write_merged
+    ds = merge_members(paths)                                # speed(member, particle)
+    ds = merge_sweep(paths, ["mass_ratio", "radius_ratio", "xi", "member"])
+    #   crater_size(mass_ratio, radius_ratio, xi, member), x(..., particle), ...
+    write_merged(snakemake.input, snakemake.output[0], dims=["xi", "member"])
+
+    python -m engine merge --out all.nc --dims mass_ratio,member crater_*.nc
+
+Rules
+-----
+* Each merge dimension ``d`` gets the sorted distinct values of the attribute ``d`` as its
+  coordinate; every variable gains the merge dimensions in front of its own.
+* A sweep need not fill the whole grid (the seed scans M/m at R/r = 5 and R/r at M/m = 25):
+  the missing points are NaN (integer and flag variables then become float; strings empty).
+* Attributes equal in every file stay global attributes; those that differ (seed_used,
+  wall_seconds, events, stop_reason, created, ...) become variables over the merge
+  dimensions, so the provenance of every point survives.  ``merged_files`` and
+  ``merge_dims`` are added.
+* All files must come from the same scene and agree on everything else: the same variables
+  with the same dimensions and sizes, and equal non-merge coordinates (``time``,
+  ``species``, ``b``); two files at the same point are an error.
+* ``dims=[]`` (or ``None`` in :func:`merge_sweep`) instead concatenates along a coordinate
+  the files already have (scattering files that each hold part of the ``b`` list), with
+  ``xarray.combine_by_coords``; attributes that differ between the files are dropped there.
+
+Only xarray and numpy: files are read whole with ``xr.load_dataset`` (no dask, no
+open_mfdataset) and the merged arrays are assembled directly, which costs one pass over the
+data however sparse the grid.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError
+
+
+def _load(paths):
+    import xarray as xr
+
+    paths = [Path(p) for p in paths]
+    if not paths:
+        raise InputError("merge: no input files")
+    out = []
+    for p in paths:
+        if not p.exists():
+            raise InputError(f"merge: no such file: {p}")
+        try:
+            out.append(xr.load_dataset(p))
+        except (OSError, ValueError) as exc:
+            raise InputError(f"merge: cannot read {p} as netCDF: {exc}") from None
+    scenes = {ds.attrs.get("scene") for ds in out}
+    if len(scenes) != 1:
+        raise InputError(f"merge: the files come from different scenes: {sorted(map(str, scenes))}")
+    return paths, out
+
+
+def _same(a, b) -> bool:
+    a, b = np.asarray(a), np.asarray(b)
+    if a.shape != b.shape:
+        return False
+    if a.dtype.kind in "fc" and b.dtype.kind in "fc":
+        return bool(np.array_equal(a, b, equal_nan=True))
+    return bool(np.array_equal(a, b))
+
+
+def _split_attrs(dss, dims):
+    """(common attrs, names of attrs that differ between files or are missing in some)."""
+    keys = []
+    for ds in dss:
+        keys += [k for k in ds.attrs if k not in keys]
+    common, varying = {}, []
+    for k in keys:
+        if k in dims:
+            continue
+        vals = [ds.attrs.get(k, None) for ds in dss]
+        if any(v is None for v in vals) or not all(_same(vals[0], v) for v in vals[1:]):
+            varying.append(k)
+        else:
+            common[k] = vals[0]
+    return common, varying
+
+
+def _fill_for(dtype, full):
+    """(dtype, fill value) of a merged variable: kept as is on a full grid, else one that
+    holds NaN (or '' for strings)."""
+    if full:
+        return dtype, None
+    if dtype.kind in "OUS":
+        return np.dtype(object), ""
+    if dtype.kind in "biu":
+        return np.dtype(np.float64), np.nan
+    return dtype, np.nan
+
+
+def merge_sweep(paths, dims):
+    """Merge scene files along the parameters ``dims`` (attribute names, e.g.
+    ``["mass_ratio", "radius_ratio", "xi", "member"]``); see the module doc for the rules.
+
+    Returns an in-memory Dataset.  ``dims`` empty or None: concatenate along coordinates the
+    files already have (``xarray.combine_by_coords``).
+    """
+    import xarray as xr
+
+    paths, dss = _load(paths)
+    dims = list(dims or [])
+    if not dims:
+        common, _ = _split_attrs(dss, [])
+        try:
+            ds = xr.combine_by_coords(dss, combine_attrs="drop_conflicts")
+        except ValueError as exc:
+            raise InputError(f"merge: cannot combine the files along their coordinates: {exc}") \
+                from None
+        ds.attrs = dict(common, merged_files=len(dss), merge_dims="")
+        return ds
+    if len(set(dims)) != len(dims):
+        raise InputError(f"merge: dimension named twice in {dims}")
+    for p, ds in zip(paths, dss):
+        for d in dims:
+            if d not in ds.attrs:
+                raise InputError(f"merge: {p} has no attribute {d!r} to merge along")
+            if np.ndim(ds.attrs[d]) != 0:
+                raise InputError(f"merge: attribute {d!r} of {p} is a list, not one value")
+            if d in ds.dims:
+                raise InputError(f"merge: {p} already has a dimension {d!r}")
+    coords = {d: np.unique(np.array([ds.attrs[d] for ds in dss])) for d in dims}
+    shape = tuple(coords[d].size for d in dims)
+    index = []
+    seen = {}
+    for p, ds in zip(paths, dss):
+        idx = tuple(int(np.searchsorted(coords[d], ds.attrs[d])) for d in dims)
+        if idx in seen:
+            raise InputError(f"merge: {seen[idx]} and {p} are the same point "
+                             + ", ".join(f"{d}={ds.attrs[d]}" for d in dims))
+        seen[idx] = p
+        index.append(idx)
+    full = len(index) == int(np.prod(shape))
+
+    first = dss[0]
+    for p, ds in zip(paths[1:], dss[1:]):
+        if set(ds.data_vars) != set(first.data_vars):
+            raise InputError(f"merge: {p} holds variables {sorted(ds.data_vars)}, "
+                             f"{paths[0]} holds {sorted(first.data_vars)}")
+        for name in first.coords:
+            if name not in ds.coords or not _same(ds[name].values, first[name].values):
+                raise InputError(f"merge: coordinate {name!r} differs between {paths[0]} "
+                                 f"and {p}")
+        for name, v in first.data_vars.items():
+            if ds[name].dims != v.dims or ds[name].shape != v.shape:
+                raise InputError(f"merge: variable {name!r} has dims {ds[name].dims} "
+                                 f"{ds[name].shape} in {p} but {v.dims} {v.shape} in "
+                                 f"{paths[0]}")
+
+    common, varying = _split_attrs(dss, dims)
+    out = {}
+    for name, v in first.data_vars.items():
+        dtype, fill = _fill_for(v.dtype, full)
+        arr = np.empty(shape + v.shape, dtype=dtype) if fill is None else \
+            np.full(shape + v.shape, fill, dtype=dtype)
+        for ds, idx in zip(dss, index):
+            arr[idx] = ds[name].values
+        attrs = dict(v.attrs)
+        if fill is not None and v.dtype.kind in "biu":
+            # the flags no longer describe a float array with NaN holes exactly; keep meaning
+            attrs.pop("flag_values", None)
+        out[name] = (tuple(dims) + v.dims, arr, attrs)
+    for k in varying:
+        vals = [ds.attrs.get(k, None) for ds in dss]
+        if any(np.ndim(x) != 0 for x in vals if x is not None):
+            vals = [None if x is None else str(np.asarray(x).tolist()) for x in vals]
+        kinds = {type(x) for x in vals if x is not None}
+        is_text = any(issubclass(t, str) for t in kinds)
+        if is_text:
+            arr = np.full(shape, "", dtype=object)
+        elif all(issubclass(t, (int, np.integer)) for t in kinds) and full \
+                and None not in vals:
+            arr = np.zeros(shape, dtype=np.int64)
+        else:
+            arr = np.full(shape, np.nan)
+        for x, idx in zip(vals, index):
+            if x is not None:
+                arr[idx] = str(x) if is_text else x
+        if k in out:
+            raise InputError(f"merge: attribute {k!r} clashes with a variable of that name")
+        out[k] = (tuple(dims), arr, {"long_name": f"{k} of each merged file (attribute)"})
+    crd = {name: (c.dims, c.values, dict(c.attrs)) for name, c in first.coords.items()}
+    for d in dims:
+        crd[d] = (d, coords[d], {"long_name": f"scene parameter {d}", "units": "1"})
+    ds = xr.Dataset(out, coords=crd)
+    ds.attrs = dict(common, merged_files=len(dss), merge_dims=",".join(dims))
+    return ds
+
+
+def merge_members(paths):
+    """Merge the ensemble members of one scene point into one Dataset with a leading
+    ``member`` dimension (:func:`merge_sweep` along ``["member"]``)."""
+    return merge_sweep(paths, ["member"])
+
+
+def write_merged(paths, out, dims=None):
+    """Merge ``paths`` (along ``dims``; default ``["member"]``) and write the result to
+    ``out`` atomically; return the merged Dataset.  For Snakemake scripts:
+    ``write_merged(snakemake.input, snakemake.output[0], dims=snakemake.params.dims)``."""
+    from .io import to_netcdf
+
+    ds = merge_sweep(list(paths), ["member"] if dims is None else list(dims))
+    to_netcdf(ds, out)
+    return ds
+
+
+__all__ = ["merge_members", "merge_sweep", "write_merged"]
