@@ -198,7 +198,9 @@ def _predict(i, t, full, cdir, par, ipar, head, large, D, EV, K, LNK):
     EV[i, PT] = best
     K[i, PJ] = bj
     K[i, PC] = K[bj, CNT] if bj >= 0 else 0
-    if ipar[Q_BOUNDARY] == WALLS:
+    if not full:
+        pass  # a crossing leaves the velocity, hence the wall hit, as it was
+    elif ipar[Q_BOUNDARY] == WALLS:
         tx, sx = wall_time_1d(D[i, X], D[i, VX], D[i, R], 0.0, par[P_W])
         ty, sy = wall_time_1d(D[i, Y], D[i, VY], D[i, R], 0.0, par[P_H])
         if tx <= ty:
