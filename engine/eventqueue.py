@@ -1,6 +1,6 @@
 """Indexed binary min-heap: one pending event per disk.
 
-``hk[p]`` is the key (event time) at heap slot p, ``hd[p]`` the disk there and ``hpos[i]`` the
+``hk[p]`` is the key (event time) at heap slot p (with ``hk[N] = +inf`` as a pad), ``hd[p]`` the disk there and ``hpos[i]`` the
 slot of disk i, so a disk's key is raised or lowered in place in O(log N) and the heap holds
 exactly N entries however long the run: memory stays bounded, unlike a heap of events that
 grows with every prediction.  Keys sit next to each other in heap order, so a sift touches one
@@ -17,6 +17,7 @@ from numba import njit
 def heap_build(keys, hk, hd, hpos):
     """Fill the heap with disks 0..N−1 and their keys, then heapify (Floyd, O(N))."""
     n = keys.shape[0]
+    hk[n] = np.inf
     for i in range(n):
         hk[i] = keys[i]
         hd[i] = i
@@ -44,15 +45,16 @@ def _sift_up(hk, hd, hpos, p):
 
 @njit(cache=True, inline="always")
 def _sift_down(hk, hd, hpos, p):
-    n = hk.shape[0]
+    n = hd.shape[0]
     k = hk[p]
     d = hd[p]
     while True:
         c = 2 * p + 1
         if c >= n:
             break
-        if c + 1 < n and hk[c + 1] < hk[c]:
-            c += 1
+        # hk[n] = +inf pads the last parent, so the smaller child is picked without a
+        # branch (a mispredicted branch per level was half the cost of an update)
+        c += np.int64(hk[c + 1] < hk[c])
         if hk[c] >= k:
             break
         hk[p] = hk[c]
@@ -77,4 +79,5 @@ def heap_update(hk, hd, hpos, i, key):
 
 
 def heap_arrays(n):
-    return np.empty(n, np.float64), np.empty(n, np.int32), np.empty(n, np.int32)
+    """Keys (n + 1: the last is a +inf pad), disks per slot, slot per disk."""
+    return np.empty(n + 1, np.float64), np.empty(n, np.int32), np.empty(n, np.int32)
