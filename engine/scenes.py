@@ -47,7 +47,7 @@ loops, compilation excluded), ``events``, ``pp_collisions``, ``wall_collisions``
 Variables carry ``units`` and ``long_name``.  Units are the simulation's reduced units: box
 side 1, light-disk mass 1, time such that speeds are box lengths per time unit.
 
-Files are described variable by variable in docs/scenes.md.
+Files are described variable by variable in README.md (section "Scenes").
 """
 
 from __future__ import annotations

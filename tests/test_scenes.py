@@ -20,7 +20,7 @@ from engine.errors import InputError
 
 ROOT = Path(__file__).resolve().parents[1]
 
-#: the variables (data and coordinates) of each scene's file, as docs/scenes.md lists them
+#: the variables (data and coordinates) of each scene's file, as README.md lists them
 DOCUMENTED = {
     "scattering": ({"theta", "theta_exact", "theta_two_body"}, {"b"}),
     "gas": ({"speed_initial", "speed", "kT"}, set()),
