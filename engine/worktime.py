@@ -1,0 +1,1284 @@
+"""Error against run time: a work-precision report of the seed's experiments (issue 6A).
+
+For every experiment an error is measured against an answer that does not come from the
+engine (a closed form, a law of kinetic theory, exact conservation, or the experiment's own
+converged limit), and plotted against the wall-clock seconds it cost while the knob that buys
+accuracy varies, as numerical libraries publish work-precision diagrams.
+
+    python -m engine.worktime --out-nc results/reports/error_vs_runtime.nc \
+        --out-md results/reports/error_vs_runtime.md \
+        --out-png results/reports/error_vs_runtime.png [--quick] [--sizes JSON] [--seed S]
+
+=================  ======================================  ==========================  ========
+experiment         error                                   against                     knob
+=================  ======================================  ==========================  ========
+scattering         max, RMS over b of |θ − θ_two_body|;    two-body law; m1 → ∞ law    number
+                   of |θ − θ_exact|; RMS error of the                                  of b
+                   θ(b) curve drawn through the samples
+gas                KS distance of the speeds to the 2D     2D Maxwell–Boltzmann law    K; M
+                   Maxwell–Boltzmann law                   at kT = E/N
+mixture            KS distance of each species;            Maxwell–Boltzmann;          K; M
+                   |⟨E⟩_light/⟨E⟩_heavy − 1|               equipartition
+energy             |E/E0 − 1| at ξ = 1                     conservation                collisions
+haff               max_t |T/T_Haff − 1| (ensemble mean)    Haff's law, Enskog τ        N; φ
+hcs                |γ/γ_GD − 1|, γ = T_heavy/T_light       Garzó–Dufty, Maxwellian     N
+crater             standard error of the crater size;      its own ensemble; its       M; t_c
+                   |size(t_c) − size(t_c,ref)|             t_c → 0 value
+=================  ======================================  ==========================  ========
+
+K is the number of pair collisions per disk (2 × pair collisions / N), M the number of
+ensemble members, N the number of disks.
+
+Wall seconds are ``time.perf_counter`` around the engine calls (``engine.run``; for the
+scattering and crater points around ``engine.scenes.run_scene``, which builds the two-disk or
+bed start and runs it), JIT compilation excluded (the kernels are compiled, or loaded from
+the on-disk kernel cache, before any timing).  Building random starts is not counted (it is
+recorded in the attributes ``<experiment>_setup_seconds``).  The CPU may be shared: the load
+average at the start is recorded (``load_average``) and the scattering sweep, whose points
+take milliseconds, is timed ``repeats`` times (median).  Where a knob value reuses a longer
+run (collisions K along one trajectory, continued from checkpoint to checkpoint), its seconds
+are those spent up to it.
+
+Haff's law (homogeneous cooling, experiment ``haff``)
+-----------------------------------------------------
+Equal hard disks of diameter σ = 2r and mass m, number density n = N/L², area fraction φ, in a
+periodic box with restitution ξ and no mean flow; granular temperature T = ⟨½ m v²⟩ = E/N
+(2D: one T per disk, ½ T per degree of freedom).
+
+*Collision frequency.*  A disk meets, relative to another, a strip of width 2σ, so with Enskog's
+contact value g(σ) of the pair correlation a disk collides at the rate
+ω = n g(σ) · 2σ · ⟨|v12|⟩.  For Maxwellian velocities each component of v12 = v1 − v2 is
+normal with variance 2T/m, so |v12| is Rayleigh with ⟨|v12|⟩ = √(π T/m) and
+
+    ω = 2 σ n g(σ) √(π T / m).
+
+*Energy loss.*  A collision with normal relative speed u = v12 · n̂ loses
+(1 − ξ²) (μ/2) u² = (1 − ξ²) m u² / 4 (reduced mass μ = m/2).  Collisions are weighted by u:
+with the impact parameter b uniform on (−σ, σ), u = |v12| cos α, b = σ sin α, so
+⟨u²⟩_coll = ⟨cos² α⟩_b ⟨|v12|³⟩ / ⟨|v12|⟩ = (2/3) · 3 (2T/m) = 4T/m (for a 2D Rayleigh law of
+scale s, ⟨v³⟩/⟨v⟩ = 3 s², s² = 2T/m).  Each collision thus takes (1 − ξ²) T from the gas, and a
+disk takes part in ω collisions per unit time, each shared by two disks:
+
+    dT/dt = −ζ T,   ζ = (1 − ξ²) ω / 2   (d = 2),   so   dT/dt = −B T^{3/2},
+    B = (1 − ξ²) n σ g(σ) √(π / m),
+
+whose solution is Haff's law (Haff 1983, J. Fluid Mech. 134, 401; Brilliantov & Pöschel,
+*Kinetic Theory of Granular Gases*, 2004, ch. 7)
+
+    T(t) = T0 / (1 + t/τ)²,   τ = 2 / (B √T0).
+
+(Check: dT/dt = −(2/τ) T0 (1 + t/τ)^-3 = −(2/(τ √T0)) T^{3/2}.)  Collisions per disk up to t:
+K(t) = ∫ω dt = ω0 τ ln(1 + t/τ) with ω0 τ = 4/(1 − ξ²).  The contact value is Henderson's
+(Mol. Phys. 30, 971, 1975): his equation of state Z = (1 + φ²/8)/(1 − φ)² with Z = 1 + 2φ g(σ)
+(2D virial route) gives g(σ) = (1 − 7φ/16)/(1 − φ)².
+
+The runs: N disks at φ placed by random sequential addition, Maxwellian velocities, a short
+elastic run (``equilibrate`` collisions per disk) so that the positions are those of an
+equilibrium hard-disk fluid rather than of RSA, then the mean velocity removed and the
+velocities scaled to T0 = E/N = 1 exactly; the inelastic run is sampled at t/τ on a grid and
+T(t)/T_Haff(t) is averaged over the members.  The deviation is max |⟨T⟩/T_Haff − 1| over
+t ≤ ``t_few`` τ and over the whole run.  Haff's law holds in the homogeneous state; a large
+system (N (1 − ξ²) large) is unstable to shear and density modes (clustering, Goldhirsch &
+Zanetti 1993), which make T(t) fall more slowly than Haff's law at late times.  A scan of φ
+at fixed N separates density effects from size effects, and a control measures the elastic
+collision frequency of the same starts against Enskog's ω (it tests g(σ), the starts and the
+engine, leaving inelasticity as the only difference).
+
+Measured at the full sizes (φ = 0.1, 8 members; see the table for the numbers of a run): the
+control agrees with Enskog–Henderson to ≤ 0.5 % (φ = 0.02 … 0.2); at t ≤ 3τ the deviation
+from Haff's law is ≈ 6 % (ξ = 0.9) and ≈ 10 % (ξ = 0.8), T falling more slowly than the law,
+the same for every N from 300 to 10⁴ (so not noise, which falls as 1/√N, nor system size),
+and it scales with density: 1.2 %, 3.4 %, 6 %, 10 % at φ = 0.02, 0.05, 0.1, 0.2 (ξ = 0.9).
+It is the cooling rate beyond Enskog's molecular chaos: after a few collisions per disk the
+loss per collision falls to ~0.95–0.97 of (1 − ξ²) T and the collision rate to ~0.98 of ω
+(velocity correlations that inelastic collisions build up; the kurtosis a2 ≈ −0.025 matches
+the Sonine value of van Noije & Ernst 1998 and accounts for only ~0.5 % of ζ).  Over
+t ≤ 10τ the deviation grows with N (ξ = 0.9: 4 % at N = 100 to 17 % at 10⁴; ξ = 0.8: 3 % to
+31 %): the shear and clustering instability of the larger boxes.  Only N = 100 (L ≈ 6
+mean free paths) looks closer to the law, because its noise is large and it is stable.
+
+Homogeneous cooling of the mixture (experiment ``hcs``)
+-------------------------------------------------------
+Species i (mass m_i, number fraction x_i, temperature T_i = ⟨½ m_i v²⟩_i) in the Maxwellian
+approximation with one diameter σ for every pair (the seed's mixture: equal radii, masses 1
+and 4, half and half), constant restitution α.  In an i–j collision with normal n̂ (from i to
+j) and g = v_i − v_j, g·n̂ > 0, disk i gets v_i' = v_i − μ_ji (1 + α) (g·n̂) n̂,
+μ_ji = m_j/(m_i + m_j), so its energy changes by
+ΔE_i = ½ m_i [μ_ji² (1 + α)² (g·n̂)² − 2 μ_ji (1 + α) (g·n̂)(v_i·n̂)].  With Maxwellians of
+temperatures T_i, T_j, g is normal with variance s_ij² = T_i/m_i + T_j/m_j per component and
+E[v_i | g] = (T_i/m_i) g / s_ij²; the collision rate of a pair is n_i n_j χ σ ∫ dn̂ Θ(g·n̂)
+(g·n̂), with ∫ cos³ = 4/3 over the half circle and ⟨g³⟩ = 3 √(π/2) s_ij³.  Together
+(dT_i/dt = −ζ_i T_i)
+
+    ζ_i = (√(2π) / T_i) Σ_j n_j χ σ μ_ji (1 + α) s_ij [2 T_i − μ_ji (1 + α) m_i s_ij²],
+
+which is Garzó & Dufty's (Phys. Rev. E 60, 5706, 1999, eq. 13 there, their
+1 − ½ μ_ji (1 + α)(θ_i + θ_j)/θ_j being 1 − μ_ji (1 + α) m_i s_ij² / (2 T_i)) at d = 2.  It
+vanishes at α = 1 with T_i = T_j and reduces to Haff's ζ = (1 − α²) n χ σ √(π T/m) for one
+species (both checked in tests/test_worktime.py, and the whole formula against a Monte Carlo
+evaluation of the collision integral).  In the homogeneous cooling state both species cool at
+one rate, ζ_light = ζ_heavy, which fixes γ = T_heavy/T_light (solved by bisection); every
+ζ_i ∝ χ n σ √T so for equal diameters γ depends on the masses, the composition and α only:
+γ = 1.1566 at α = 0.9 and 1.3412 at α = 0.8 for masses 1 and 4, half and half.  The
+Maxwellian approximation neglects the non-Gaussian parts of the distributions, which sets a
+floor to the comparison.  γ of a run is its mean over the samples taken between K_relax = 5
+(γ relaxes from 1 within ~5 collisions per disk) and K_end = 15 collisions per disk: later,
+the flow of shear modes in large boxes carries energy in proportion to mass and inflates γ.
+Measured at the full sizes: ξ = 0.9 agrees within 0.7 % (N ≥ 300, standard error 0.4–3 %);
+at ξ = 0.8 γ is 2.6–3.8 % above γ_GD for N ≥ 1000 (standard error 0.4–1.4 %), consistent at
+N ≤ 300 (standard error ≥ 1.7 %).
+
+Seeds
+-----
+One base seed (``--seed``, default ``SEED`` = 6000); experiment e uses seed + offset(e)
+(attributes ``seed_<experiment>``) and its member k the generator seed
+``engine.scenes.member_seed(seed_e, k)`` = SeedSequence([seed_e, k]).generate_state(1)[0],
+as the scenes do (the crater beds are the cached packings of those seeds).
+
+Output
+------
+One netCDF file; each experiment's variables carry its prefix (``scat_``, ``gas_``, ``mix_``,
+``energy_``, ``haff_``, ``hcs_``, ``crater_``), their own dimensions, CF ``units`` and
+``long_name`` and an ``experiment`` attribute; global attributes hold the provenance (engine
+version and source hash, git commit, seeds, sizes as JSON, quick flag, load average, created).
+The markdown table lists experiment, knob, knob value, error measure, error, its standard
+error where there is one, and wall seconds; the figure is a grid of log–log panels of error
+against wall seconds with the knob values written at the points.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import datetime as _dt
+import json
+import math
+import os
+import platform
+import sys
+import time as _time
+
+import numpy as np
+
+SEED = 6000
+#: offsets of the experiments' seeds from the base seed
+SEED_OFFSETS = {"gas": 1, "mixture": 2, "energy": 3, "haff": 4, "hcs": 5, "crater": 6}
+#: ⟨√n D_n⟩ → √(π/2) ln 2 for a sample of the law itself (mean of Kolmogorov's distribution)
+KS_MEAN = math.sqrt(math.pi / 2.0) * math.log(2.0)
+
+FULL = {
+    "scattering": {"n_b": [4, 8, 16, 32, 64, 128, 256, 512], "repeats": 3},
+    "gas": {"n": 1000, "radius": 0.001, "members": 16,
+            "K": [0.5, 1, 2, 3, 5, 10, 20, 50], "ensemble": [1, 2, 4, 8, 16]},
+    "mixture": {"n": 1000, "radius": 0.001, "mass_ratio": 4.0, "members": 16,
+                "K": [0.5, 1, 2, 3, 5, 10, 20, 50], "ensemble": [1, 2, 4, 8, 16]},
+    "energy": {"n": 1000, "phi": 0.2, "mass_ratio": 4.0,
+               "collisions": [1e3, 1e4, 1e5, 1e6, 1e7]},
+    "haff": {"xi": [0.9, 0.8], "N": [100, 300, 1000, 3000, 10000], "members": 8,
+             "phi": 0.1, "t_max": 10.0, "t_few": 3.0, "samples": 51, "equilibrate": 3.0,
+             "phi_scan": [0.02, 0.05, 0.1, 0.2], "phi_scan_N": 3000, "phi_scan_xi": 0.9,
+             "phi_scan_members": 4, "omega_collisions": 20.0},
+    "hcs": {"xi": [0.9, 0.8], "N": [100, 300, 1000, 3000, 10000], "members": 8, "phi": 0.1,
+            "mass_ratio": 4.0, "K_relax": 5.0, "K_end": 15.0, "equilibrate": 3.0},
+    "crater": {"members": 32, "ensemble": [2, 4, 8, 16, 32],
+               "tc": [0.0, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3], "tc_members": 16,
+               "tc_point": 1e-6},
+}
+
+QUICK = {
+    "scattering": {"n_b": [4, 16, 64], "repeats": 1},
+    "gas": {"members": 4, "K": [0.5, 2, 5, 20], "ensemble": [1, 2, 4]},
+    "mixture": {"members": 4, "K": [0.5, 2, 5, 20], "ensemble": [1, 2, 4]},
+    "energy": {"n": 300, "collisions": [1e3, 1e4, 1e5, 1e6]},
+    "haff": {"N": [100, 300, 1000], "members": 4, "t_max": 5.0, "samples": 26,
+             "phi_scan": [0.05, 0.2], "phi_scan_N": 1000, "phi_scan_members": 2},
+    "hcs": {"xi": [0.8], "N": [100, 300], "members": 4},
+    "crater": {"members": 4, "ensemble": [2, 4], "tc": [0.0, 1e-7, 1e-6, 1e-4],
+               "tc_members": 4},
+}
+
+EXPERIMENTS = tuple(FULL)
+
+U_TIME = "time unit"
+U_EN = "mass unit * (box length / time unit)^2"
+
+
+# ============================================================================= theory
+
+def henderson_g(phi):
+    """Contact value of the hard-disk pair correlation, g(σ) = (1 − 7φ/16)/(1 − φ)²
+    (Henderson 1975, from Z = (1 + φ²/8)/(1 − φ)² = 1 + 2φ g(σ))."""
+    phi = np.asarray(phi, dtype=np.float64)
+    return (1.0 - 7.0 * phi / 16.0) / (1.0 - phi) ** 2
+
+
+def enskog_frequency(n, sigma, phi, T, m=1.0):
+    """Enskog collision frequency of a disk, ω = 2 σ n g(σ) √(π T/m) (2D hard disks)."""
+    return 2.0 * sigma * n * henderson_g(phi) * np.sqrt(np.pi * np.asarray(T) / m)
+
+
+def haff_B(xi, n, sigma, phi, m=1.0):
+    """B of dT/dt = −B T^{3/2}: B = (1 − ξ²) n σ g(σ) √(π/m) (module doc)."""
+    return (1.0 - xi * xi) * n * sigma * henderson_g(phi) * math.sqrt(math.pi / m)
+
+
+def haff_tau(xi, n, sigma, phi, T0=1.0, m=1.0):
+    """Haff's time τ = 2/(B √T0), T(t) = T0/(1 + t/τ)²."""
+    return 2.0 / (haff_B(xi, n, sigma, phi, m) * math.sqrt(T0))
+
+
+def haff_temperature(t, T0, tau):
+    """Haff's law T(t) = T0/(1 + t/τ)²."""
+    return T0 / (1.0 + np.asarray(t, dtype=np.float64) / tau) ** 2
+
+
+def cooling_rates(T, m, x, alpha, n=1.0, sigma=1.0, chi=1.0):
+    """Partial cooling rates ζ_i (dT_i/dt = −ζ_i T_i) of a 2D mixture of hard disks in the
+    Maxwellian approximation, one diameter σ and contact value χ for every pair (module doc):
+    ζ_i = (√(2π)/T_i) Σ_j n x_j χ σ μ_ji (1+α) s_ij [2 T_i − μ_ji (1+α) m_i s_ij²],
+    μ_ji = m_j/(m_i + m_j), s_ij² = T_i/m_i + T_j/m_j.  T, m, x: arrays over species."""
+    T = np.asarray(T, dtype=np.float64)
+    m = np.asarray(m, dtype=np.float64)
+    x = np.asarray(x, dtype=np.float64)
+    mu = m[None, :] / (m[:, None] + m[None, :])            # mu[i, j] = μ_ji
+    s2 = T[:, None] / m[:, None] + T[None, :] / m[None, :]
+    a1 = 1.0 + alpha
+    terms = n * x[None, :] * chi * sigma * mu * a1 * np.sqrt(s2) * (
+        2.0 * T[:, None] - mu * a1 * m[:, None] * s2)
+    return math.sqrt(2.0 * math.pi) * terms.sum(axis=1) / T
+
+
+def hcs_temperature_ratio(m_light, m_heavy, x_heavy, alpha):
+    """γ = T_heavy/T_light of the homogeneous cooling state of a 2D binary mixture of equal
+    disks (Garzó & Dufty 1999, Maxwellian approximation, d = 2): the root of
+    ζ_light(γ) = ζ_heavy(γ), by bisection on log γ."""
+    m = [m_light, m_heavy]
+    x = [1.0 - x_heavy, x_heavy]
+    if alpha >= 1.0:
+        return 1.0
+
+    def f(g):
+        z = cooling_rates([1.0, g], m, x, alpha)
+        return z[0] - z[1]
+
+    lo, hi = 1e-6, 1e6
+    flo = f(lo)
+    if flo * f(hi) > 0:
+        raise ValueError("no homogeneous cooling state in (1e-6, 1e6)")
+    for _ in range(200):
+        mid = math.sqrt(lo * hi)
+        fm = f(mid)
+        if fm == 0.0:
+            return mid
+        if (fm > 0) == (flo > 0):
+            lo, flo = mid, fm
+        else:
+            hi = mid
+        if hi / lo - 1.0 < 1e-15:
+            break
+    return math.sqrt(lo * hi)
+
+
+def ks_uniform(u):
+    """Kolmogorov–Smirnov distance of a sample u (already put through the law's CDF) to the
+    uniform law on [0, 1]: D = max_i max(i/n − u_(i), u_(i) − (i−1)/n)."""
+    u = np.sort(np.asarray(u, dtype=np.float64).reshape(-1))
+    n = u.size
+    i = np.arange(1, n + 1)
+    return float(max(np.max(i / n - u), np.max(u - (i - 1) / n)))
+
+
+# ============================================================================= helpers
+
+def _sizes(quick=False, overrides=None) -> dict:
+    s = copy.deepcopy(FULL)
+    if quick:
+        for k, v in QUICK.items():
+            s[k].update(copy.deepcopy(v))
+    for k, v in (overrides or {}).items():
+        if k not in s:
+            raise ValueError(f"unknown experiment {k!r} in sizes; known: {', '.join(s)}")
+        if not isinstance(v, dict):
+            raise ValueError(f"sizes of {k} must be a mapping")
+        for kk in v:
+            if kk not in s[k]:
+                raise ValueError(f"unknown size {k}.{kk}; known: {', '.join(s[k])}")
+        s[k].update(v)
+    return s
+
+
+def _member_seed(seed, member):
+    from .scenes import member_seed
+    return member_seed(seed, member)
+
+
+class _Clock:
+    """Sums perf_counter seconds of the engine calls made through it."""
+
+    def __init__(self):
+        self.seconds = 0.0
+        self.setup = 0.0
+
+    def run(self, state, **kw):
+        from . import run
+        t0 = _time.perf_counter()
+        res = run(state, progress=False, **kw)
+        self.seconds += _time.perf_counter() - t0
+        return res
+
+
+def _var(dims, data, units, long_name, experiment, **extra):
+    attrs = {"units": units, "long_name": long_name, "experiment": experiment}
+    attrs.update(extra)
+    return (dims, np.asarray(data), attrs)
+
+
+def _coord(dim, data, units, long_name):
+    return (dim, np.asarray(data), {"units": units, "long_name": long_name})
+
+
+def _zero_momentum_scale(st, T0=1.0):
+    """The state with the mean (mass-weighted) velocity removed and E/N scaled to T0."""
+    m = st.mass
+    vx = st.vx - np.sum(m * st.vx) / m.sum()
+    vy = st.vy - np.sum(m * st.vy) / m.sum()
+    T = float(np.mean(0.5 * m * (vx * vx + vy * vy)))
+    f = math.sqrt(T0 / T)
+    return st.replace(vx=vx * f, vy=vy * f, time=0.0)
+
+
+def _row(experiment, knob, value, measure, error, wall, sem=float("nan")):
+    return {"experiment": experiment, "knob": knob, "value": value, "measure": measure,
+            "error": float(error), "sem": float(sem), "wall": float(wall)}
+
+
+# ============================================================================= experiments
+
+def exp_scattering(sz, seed):
+    """θ(b) of the seed's §3.1 (r1 = 0.1, m1 = 1e6 at rest; r2 = 0.001, m2 = 1 at v = (1, 0))
+    for n_b impact parameters b_k = 1.2 R12 (k + ½)/n_b (never exactly R12 for n_b a power of
+    two); errors against the two-body law and the m1 → ∞ law, and the RMS error of the
+    piecewise-linear θ(b) through the samples on a fine grid (the figure's curve; its max is
+    set by where the samples fall about the grazing kink at b = R12, so RMS is reported)."""
+    from . import analysis as A
+    from . import scenes
+
+    n_bs = [int(v) for v in sz["n_b"]]
+    rep = int(sz["repeats"])
+    r1, r2, m1, m2 = 0.1, 0.001, 1e6, 1.0
+    R12 = r1 + r2
+    out = {k: np.full(len(n_bs), np.nan) for k in
+           ("max2", "rms2", "maxe", "rmse", "curve", "wall", "events")}
+    rows = []
+    for i, nb in enumerate(n_bs):
+        b = 1.2 * R12 * (np.arange(nb) + 0.5) / nb
+        walls = []
+        for _ in range(rep):
+            t0 = _time.perf_counter()
+            ds = scenes.run_scene("scattering", b=tuple(b))
+            walls.append(_time.perf_counter() - t0)
+        th = ds.theta.values
+        e2 = np.abs(th - A.theta_two_body(b, R12, m1, m2))
+        ee = np.abs(th - A.theta_exact(b, R12))
+        bf = np.linspace(b[0], b[-1], 20001)
+        curve = np.abs(np.interp(bf, b, th) - A.theta_two_body(bf, R12, m1, m2))
+        out["max2"][i], out["rms2"][i] = e2.max(), math.sqrt(np.mean(e2 ** 2))
+        out["maxe"][i], out["rmse"][i] = ee.max(), math.sqrt(np.mean(ee ** 2))
+        out["curve"][i] = math.sqrt(np.mean(curve ** 2))
+        out["wall"][i] = float(np.median(walls))
+        out["events"][i] = ds.attrs["events"]
+        rows += [_row("scattering", "n_b", nb, "max |θ − θ_two_body| (rad)", e2.max(),
+                      out["wall"][i]),
+                 _row("scattering", "n_b", nb, "max |θ − θ_exact| (rad)", ee.max(),
+                      out["wall"][i]),
+                 _row("scattering", "n_b", nb, "RMS error of the θ(b) curve (rad)",
+                      out["curve"][i], out["wall"][i])]
+    E = "scattering"
+    data = {
+        "scat_max_error_two_body": _var("scat_n_b", out["max2"], "rad",
+                                        "max over b of |theta - theta_two_body|", E),
+        "scat_rms_error_two_body": _var("scat_n_b", out["rms2"], "rad",
+                                        "RMS over b of |theta - theta_two_body|", E),
+        "scat_max_error_exact": _var("scat_n_b", out["maxe"], "rad",
+                                     "max over b of |theta - 2 arccos(b/R12)|", E),
+        "scat_rms_error_exact": _var("scat_n_b", out["rmse"], "rad",
+                                     "RMS over b of |theta - 2 arccos(b/R12)|", E),
+        "scat_curve_error": _var("scat_n_b", out["curve"], "rad",
+                                 "RMS error of the piecewise-linear theta(b) through the "
+                                 "samples, against the two-body law on a fine grid", E),
+        "scat_wall_seconds": _var("scat_n_b", out["wall"], "s",
+                                  f"wall seconds of the sweep (median of {rep})", E),
+        "scat_events": _var("scat_n_b", out["events"], "1", "events of the sweep", E),
+    }
+    coords = {"scat_n_b": _coord("scat_n_b", n_bs, "1", "number of impact parameters")}
+    return data, coords, rows, {"scat_mass_ratio_floor": m2 / m1}
+
+
+def _speed_members(sz, seed, mass_ratio, clock):
+    """Members of the seed's gas (§3.2) or mixture (§3.3) start, each run along one trajectory
+    through the checkpoints K; returns per checkpoint and member the speeds (with the CDF
+    values u = F(v; m, kT)), species, and the cumulative seconds."""
+    from . import configs
+
+    n, r = int(sz["n"]), float(sz["radius"])
+    Ks = [float(k) for k in sz["K"]]
+    M = int(sz["members"])
+    u = np.empty((len(Ks), M, n))
+    e = np.empty((len(Ks), M, n))
+    sec = np.zeros((len(Ks), M))
+    species = np.zeros((M, n), np.int8)
+    kTs = np.empty(M)
+    reasons = set()
+    for k in range(M):
+        t0 = _time.perf_counter()
+        st, _ = configs.make_packing(n, None, None, "rsa", _member_seed(seed, k),
+                                     radii=np.full(n, r), mass=1.0, mass_ratio=mass_ratio,
+                                     fraction_heavy=0.5, velocities="speed", v0=1.0)
+        clock.setup += _time.perf_counter() - t0
+        if st.species is not None and mass_ratio != 1.0:
+            species[k] = st.species
+        kT = float(np.mean(0.5 * st.mass * (st.vx ** 2 + st.vy ** 2)))
+        kTs[k] = kT
+        done = 0
+        s0 = clock.seconds
+        for i, K in enumerate(Ks):
+            target = int(math.ceil(K * n / 2.0 - 1e-9))
+            res = clock.run(st, until_pp_collisions=max(target - done, 0))
+            reasons.add(res.stop_reason)
+            done += res.pp_collisions
+            st = res.state
+            v2 = st.vx ** 2 + st.vy ** 2
+            u[i, k] = -np.expm1(-0.5 * st.mass * v2 / kT)
+            e[i, k] = 0.5 * st.mass * v2
+            sec[i, k] = clock.seconds - s0
+    return Ks, u, e, sec, species, kTs, reasons
+
+
+def exp_gas(sz, seed):
+    """KS distance of the speeds of the seed's gas (1000 equal disks, r = 0.001, speed 1 in
+    random directions, walls, ξ = 1) to the 2D Maxwell–Boltzmann law at kT = E/N, pooled over
+    the members, against K; and at the last K against the ensemble size M (the mean KS
+    distance over the disjoint groups of M members)."""
+    clock = _Clock()
+    Ks, u, _, sec, _, _, reasons = _speed_members(sz, seed, 1.0, clock)
+    M, n = u.shape[1], u.shape[2]
+    ks = np.array([ks_uniform(u[i]) for i in range(len(Ks))])
+    ks_floor = np.full(len(Ks), KS_MEAN / math.sqrt(M * n))
+    wall = sec.sum(axis=1)
+    ens = [int(m) for m in sz["ensemble"] if int(m) <= M]
+    ks_m, wall_m, floor_m = [], [], []
+    for m in ens:
+        groups = [u[-1, g * m:(g + 1) * m] for g in range(M // m)]
+        ks_m.append(float(np.mean([ks_uniform(gr) for gr in groups])))
+        wall_m.append(m * float(np.mean(sec[-1])))
+        floor_m.append(KS_MEAN / math.sqrt(m * n))
+    rows = [_row("gas", "K", K, "KS distance to 2D Maxwell-Boltzmann", ks[i], wall[i])
+            for i, K in enumerate(Ks)]
+    rows += [_row("gas", f"members (K={Ks[-1]:g})", m, "KS distance (mean over groups)",
+                  ks_m[j], wall_m[j]) for j, m in enumerate(ens)]
+    E = "gas"
+    data = {
+        "gas_ks": _var("gas_K", ks, "1", f"KS distance of the {M}x{n} pooled speeds to the "
+                       "2D Maxwell-Boltzmann law at kT = E/N", E),
+        "gas_ks_floor": _var("gas_K", ks_floor, "1",
+                             "mean KS distance of a sample of the law itself, 0.8687/sqrt(n)",
+                             E),
+        "gas_wall_seconds": _var("gas_K", wall, "s",
+                                 "wall seconds of all members up to K", E),
+        "gas_ks_ensemble": _var("gas_members", ks_m, "1",
+                                f"mean KS distance over disjoint groups of M members at "
+                                f"K = {Ks[-1]:g}", E),
+        "gas_ks_ensemble_floor": _var("gas_members", floor_m, "1",
+                                      "0.8687/sqrt(M n), the sampling floor", E),
+        "gas_wall_seconds_ensemble": _var("gas_members", wall_m, "s",
+                                          f"wall seconds of M members to K = {Ks[-1]:g}", E),
+    }
+    coords = {"gas_K": _coord("gas_K", Ks, "1", "pair collisions per disk"),
+              "gas_members": _coord("gas_members", ens, "1", "ensemble members")}
+    attrs = {"gas_stop_reasons": ",".join(sorted(reasons)), "gas_setup_seconds": clock.setup}
+    return data, coords, rows, attrs
+
+
+def exp_mixture(sz, seed):
+    """The seed's mixture (half the disks of mass 4): the KS distance of each species' speeds
+    to its Maxwell–Boltzmann law at the common kT = E/N, and |⟨E⟩_light/⟨E⟩_heavy − 1|
+    (equipartition), pooled over members, against K (run time) and, at the last K, against
+    the ensemble size."""
+    clock = _Clock()
+    Ks, u, e, sec, species, _, reasons = _speed_members(sz, seed, float(sz["mass_ratio"]),
+                                                        clock)
+    nK, M, n = u.shape
+    light = species == 0
+    ks = np.empty((nK, 2))
+    ratio_err = np.empty(nK)
+    ratio_sem = np.empty(nK)
+    for i in range(nK):
+        for s, mask in enumerate((light, ~light)):
+            ks[i, s] = ks_uniform(u[i][mask])
+        el, eh = e[i][light].mean(), e[i][~light].mean()
+        ratio_err[i] = abs(el / eh - 1.0)
+        per = np.array([e[i, k][light[k]].mean() / e[i, k][~light[k]].mean() for k in range(M)])
+        ratio_sem[i] = per.std(ddof=1) / math.sqrt(M) if M > 1 else np.nan
+    floor = np.array([KS_MEAN / math.sqrt(light.sum()), KS_MEAN / math.sqrt((~light).sum())])
+    wall = sec.sum(axis=1)
+    ens = [int(m) for m in sz["ensemble"] if int(m) <= M]
+    ks_m = np.empty((len(ens), 2))
+    wall_m = []
+    for j, m in enumerate(ens):
+        for s in range(2):
+            vals = []
+            for g in range(M // m):
+                sl = slice(g * m, (g + 1) * m)
+                mask = light[sl] if s == 0 else ~light[sl]
+                vals.append(ks_uniform(u[-1, sl][mask]))
+            ks_m[j, s] = float(np.mean(vals))
+        wall_m.append(m * float(np.mean(sec[-1])))
+    rows = []
+    for i, K in enumerate(Ks):
+        rows.append(_row("mixture", "K", K, "KS distance, light / heavy (max)",
+                         ks[i].max(), wall[i]))
+        rows.append(_row("mixture", "K", K, "|<E>_light/<E>_heavy - 1|", ratio_err[i],
+                         wall[i], ratio_sem[i]))
+    rows += [_row("mixture", f"members (K={Ks[-1]:g})", m, "KS distance (max of species)",
+                  ks_m[j].max(), wall_m[j]) for j, m in enumerate(ens)]
+    E = "mixture"
+    from .scenes import _species_coord
+    data = {
+        "mix_ks": _var(("mix_K", "species"), ks, "1",
+                       "KS distance of the species' pooled speeds to its 2D Maxwell-Boltzmann "
+                       "law at kT = E/N", E),
+        "mix_ks_floor": _var("species", floor, "1", "0.8687/sqrt(n_s), the sampling floor", E),
+        "mix_energy_ratio_error": _var("mix_K", ratio_err, "1",
+                                       "|<E>_light/<E>_heavy - 1| (equipartition)", E),
+        "mix_energy_ratio_sem": _var("mix_K", ratio_sem, "1",
+                                     "standard error of <E>_light/<E>_heavy over members", E),
+        "mix_wall_seconds": _var("mix_K", wall, "s", "wall seconds of all members up to K", E),
+        "mix_ks_ensemble": _var(("mix_members", "species"), ks_m, "1",
+                                f"mean KS distance over disjoint groups of M members at "
+                                f"K = {Ks[-1]:g}", E),
+        "mix_wall_seconds_ensemble": _var("mix_members", wall_m, "s",
+                                          f"wall seconds of M members to K = {Ks[-1]:g}", E),
+    }
+    coords = {"mix_K": _coord("mix_K", Ks, "1", "pair collisions per disk"),
+              "mix_members": _coord("mix_members", ens, "1", "ensemble members"),
+              "species": _species_coord()}
+    attrs = {"mix_stop_reasons": ",".join(sorted(reasons)), "mix_setup_seconds": clock.setup}
+    return data, coords, rows, attrs
+
+
+def exp_energy(sz, seed):
+    """|E/E0 − 1| at ξ = 1 along one trajectory of a 1:4 mixture (half heavy, speed 1 in random
+    directions, walls, φ = ``phi``: denser than the seed's gas so that 10⁷ collisions fit in
+    the budget), at cumulative pair-collision counts ``collisions``."""
+    from . import configs
+
+    clock = _Clock()
+    n = int(sz["n"])
+    t0 = _time.perf_counter()
+    st, _ = configs.make_packing(n, float(sz["phi"]), None, "rsa", _member_seed(seed, 0),
+                                 mass_ratio=float(sz["mass_ratio"]), fraction_heavy=0.5,
+                                 velocities="speed", v0=1.0)
+    clock.setup += _time.perf_counter() - t0
+    e0 = st.kinetic_energy()
+    cols = [int(c) for c in sz["collisions"]]
+    err = np.empty(len(cols))
+    wall = np.empty(len(cols))
+    done = 0
+    reasons = set()
+    for i, c in enumerate(cols):
+        res = clock.run(st, until_pp_collisions=max(c - done, 0))
+        done += res.pp_collisions
+        reasons.add(res.stop_reason)
+        st = res.state
+        err[i] = abs(st.kinetic_energy() / e0 - 1.0)
+        wall[i] = clock.seconds
+    rows = [_row("energy", "collisions", c, "|E/E0 - 1| at xi = 1", err[i], wall[i])
+            for i, c in enumerate(cols)]
+    E = "energy"
+    data = {
+        "energy_rel_error": _var("energy_collisions", err, "1",
+                                 "relative kinetic energy error |E/E0 - 1| at xi = 1", E),
+        "energy_wall_seconds": _var("energy_collisions", wall, "s",
+                                    "wall seconds up to this many collisions", E),
+    }
+    coords = {"energy_collisions": _coord("energy_collisions", cols, "1",
+                                          "pair collisions (cumulative)")}
+    attrs = {"energy_n": n, "energy_phi": float(sz["phi"]),
+             "energy_stop_reasons": ",".join(sorted(reasons)),
+             "energy_setup_seconds": clock.setup}
+    return data, coords, rows, attrs
+
+
+def _cooling_start(N, phi, seed_used, clock, equilibrate, mass_ratio=1.0):
+    """N disks (RSA at φ, periodic unit box, Maxwellian), relaxed elastically for
+    ``equilibrate`` collisions per disk, mean velocity removed, E/N = 1."""
+    from . import configs
+
+    t0 = _time.perf_counter()
+    st, _ = configs.make_packing(N, phi, None, "rsa", seed_used, velocities="maxwell", kT=1.0,
+                                 mass_ratio=mass_ratio, fraction_heavy=0.5)
+    clock.setup += _time.perf_counter() - t0
+    st = st.replace(boundary="periodic")
+    if equilibrate > 0:
+        st = clock.run(st, until_mean_collisions=equilibrate).state
+    return _zero_momentum_scale(st, 1.0)
+
+
+def _haff_point(xi, N, phi, M, ttau, equilibrate, seed, index, clock, reasons):
+    """``M`` cooling runs of N equal disks at φ and ξ sampled at t/τ = ``ttau``; returns the
+    array (M, t) of T(t)/T_Haff(t), τ, the TC contact time and the mean final K."""
+    r = math.sqrt(phi / (math.pi * N))
+    sigma, n = 2.0 * r, float(N)
+    tau = haff_tau(xi, n, sigma, phi, 1.0, 1.0)
+    tc = 1e-6 / float(enskog_frequency(n, sigma, phi, 1.0))
+    times = ttau * tau
+    T = np.full((M, ttau.size), np.nan)
+    Kf = np.full(M, np.nan)
+    for k in range(M):
+        st = _cooling_start(N, phi, _member_seed(seed, 1000 * index + k), clock, equilibrate)
+        idx = [0]
+
+        def on_sample(t, s, c, k=k, idx=idx):
+            T[k, idx[0]] = s.kinetic_energy() / N
+            idx[0] += 1
+
+        res = clock.run(st, xi=xi, tc=tc, until_time=float(times[-1]), sample_times=times,
+                        on_sample=on_sample)
+        reasons.add(res.stop_reason)
+        Kf[k] = 2.0 * res.pp_collisions / N
+    return T / haff_temperature(times, 1.0, tau)[None, :], tau, tc, float(np.nanmean(Kf))
+
+
+def _sem(q):
+    M = q.shape[0]
+    return np.nanstd(q, axis=0, ddof=1) / math.sqrt(M) if M > 1 else np.full(q.shape[1:],
+                                                                              np.nan)
+
+
+def exp_haff(sz, seed):
+    """Homogeneous cooling of equal disks in a periodic box against Haff's law (module doc):
+    for each ξ and N, ``members`` runs; ⟨T⟩(t)/T_Haff(t) on t/τ ∈ [0, t_max].  Then a scan
+    of the area fraction (``phi_scan`` at ``phi_scan_N`` disks, ξ = ``phi_scan_xi``, t ≤ t_few
+    τ), which separates what Enskog's theory leaves out at finite density from the rest."""
+    xis = [float(v) for v in sz["xi"]]
+    Ns = [int(v) for v in sz["N"]]
+    M = int(sz["members"])
+    phi = float(sz["phi"])
+    eq = float(sz["equilibrate"])
+    ttau = np.linspace(0.0, float(sz["t_max"]), int(sz["samples"]))
+    few = ttau <= float(sz["t_few"]) + 1e-12
+    shape = (len(xis), len(Ns))
+    ratio = np.full(shape + (ttau.size,), np.nan)
+    ratio_sem = np.full(shape + (ttau.size,), np.nan)
+    dev_few, dev_all, noise, wall, taus, tcs, kend = (np.full(shape, np.nan) for _ in range(7))
+    reasons = set()
+    clock = _Clock()
+    rows = []
+    for a, xi in enumerate(xis):
+        for b, N in enumerate(Ns):
+            s0 = clock.seconds
+            q, taus[a, b], tcs[a, b], kend[a, b] = _haff_point(xi, N, phi, M, ttau, eq, seed, b,
+                                                               clock, reasons)
+            wall[a, b] = clock.seconds - s0
+            ratio[a, b] = np.nanmean(q, axis=0)
+            ratio_sem[a, b] = _sem(q)
+            d = np.abs(ratio[a, b] - 1.0)
+            dev_few[a, b] = np.nanmax(d[few])
+            dev_all[a, b] = np.nanmax(d)
+            noise[a, b] = np.nanmax(ratio_sem[a, b])
+            rows.append(_row(f"haff xi={xi:g}", "N", N,
+                             f"max |T/T_Haff - 1|, t <= {float(sz['t_few']):g} tau",
+                             dev_few[a, b], wall[a, b], np.nanmax(ratio_sem[a, b][few])))
+            rows.append(_row(f"haff xi={xi:g}", "N", N,
+                             f"max |T/T_Haff - 1|, t <= {float(sz['t_max']):g} tau",
+                             dev_all[a, b], wall[a, b], noise[a, b]))
+    phis = [float(v) for v in sz["phi_scan"]]
+    xs, Nsc, Ms = float(sz["phi_scan_xi"]), int(sz["phi_scan_N"]), int(sz["phi_scan_members"])
+    tt = ttau[few]
+    ps_dev, ps_sem, ps_wall, ps_omega, ps_omega_sem = (np.full(len(phis), np.nan)
+                                                        for _ in range(5))
+    ps_ratio = np.full((len(phis), tt.size), np.nan)
+    for c, ph in enumerate(phis):
+        s0 = clock.seconds
+        q, _, _, _ = _haff_point(xs, Nsc, ph, Ms, tt, eq, seed, 100 + c, clock, reasons)
+        ps_wall[c] = clock.seconds - s0
+        ps_ratio[c] = np.nanmean(q, axis=0)
+        ps_dev[c] = np.nanmax(np.abs(ps_ratio[c] - 1.0))
+        ps_sem[c] = np.nanmax(_sem(q))
+        rows.append(_row(f"haff xi={xs:g}, N={Nsc}", "phi", ph,
+                         f"max |T/T_Haff - 1|, t <= {float(sz['t_few']):g} tau", ps_dev[c],
+                         ps_wall[c], ps_sem[c]))
+        # control: the elastic collision frequency of the same starts against Enskog's ω
+        r = math.sqrt(ph / (math.pi * Nsc))
+        om = float(enskog_frequency(float(Nsc), 2.0 * r, ph, 1.0))
+        rates = []
+        s0 = clock.seconds
+        for k in range(Ms):
+            st = _cooling_start(Nsc, ph, _member_seed(seed, 1000 * (100 + c) + k), clock, eq)
+            res = clock.run(st, until_mean_collisions=float(sz["omega_collisions"]))
+            rates.append(2.0 * res.pp_collisions / Nsc / res.state.time / om)
+        ps_omega[c] = float(np.mean(rates))
+        ps_omega_sem[c] = float(np.std(rates, ddof=1) / math.sqrt(Ms)) if Ms > 1 else np.nan
+        rows.append(_row(f"haff xi=1 control, N={Nsc}", "phi", ph,
+                         "|omega/omega_Enskog - 1| (elastic collision frequency)",
+                         abs(ps_omega[c] - 1.0), clock.seconds - s0, ps_omega_sem[c]))
+    E = "haff"
+    dims2 = ("haff_xi", "haff_N")
+    dims3 = dims2 + ("haff_t",)
+    data = {
+        "haff_T_ratio": _var(dims3, ratio, "1", "ensemble mean of T(t)/T_Haff(t)", E),
+        "haff_T_ratio_sem": _var(dims3, ratio_sem, "1",
+                                 "standard error of T(t)/T_Haff(t) over members", E),
+        "haff_deviation_few": _var(dims2, dev_few, "1",
+                                   f"max over t <= {float(sz['t_few']):g} tau of "
+                                   "|<T>/T_Haff - 1|", E),
+        "haff_deviation_all": _var(dims2, dev_all, "1",
+                                   f"max over t <= {float(sz['t_max']):g} tau of "
+                                   "|<T>/T_Haff - 1|", E),
+        "haff_noise": _var(dims2, noise, "1", "max over t of the standard error of <T>/T_Haff",
+                           E),
+        "haff_wall_seconds": _var(dims2, wall, "s",
+                                  "wall seconds of the members (equilibration included)", E),
+        "haff_tau": _var(dims2, taus, U_TIME, "Haff time tau = 2/(B sqrt(T0)), T0 = 1", E),
+        "haff_tc": _var(dims2, tcs, U_TIME,
+                        "TC model contact time (1e-6 of the initial mean free time)", E),
+        "haff_mean_collisions_final": _var(dims2, kend, "1",
+                                           "pair collisions per disk at the end", E),
+    }
+    data.update({
+        "haff_phi_scan_T_ratio": _var(("haff_phi", "haff_t_few"), ps_ratio, "1",
+                                      f"ensemble mean of T/T_Haff at N = {Nsc}, xi = {xs:g}",
+                                      E),
+        "haff_phi_scan_deviation": _var("haff_phi", ps_dev, "1",
+                                        f"max over t <= {float(sz['t_few']):g} tau of "
+                                        f"|<T>/T_Haff - 1| at N = {Nsc}, xi = {xs:g}", E),
+        "haff_phi_scan_noise": _var("haff_phi", ps_sem, "1",
+                                    "max over t of the standard error of <T>/T_Haff", E),
+        "haff_phi_scan_wall_seconds": _var("haff_phi", ps_wall, "s",
+                                           "wall seconds of the members", E),
+        "haff_omega_ratio": _var("haff_phi", ps_omega, "1",
+                                 "elastic collision frequency over Enskog's "
+                                 "2 sigma n g(sigma) sqrt(pi T/m) (control)", E),
+        "haff_omega_ratio_sem": _var("haff_phi", ps_omega_sem, "1",
+                                     "standard error of it over members", E),
+    })
+    coords = {"haff_xi": _coord("haff_xi", xis, "1", "restitution coefficient"),
+              "haff_N": _coord("haff_N", Ns, "1", "number of disks"),
+              "haff_t": _coord("haff_t", ttau, "1", "time in units of tau"),
+              "haff_phi": _coord("haff_phi", phis, "1", "area fraction (scan)"),
+              "haff_t_few": _coord("haff_t_few", tt, "1", "time in units of tau (scan)")}
+    attrs = {"haff_area_fraction": phi, "haff_members": M, "haff_phi_scan_N": Nsc,
+             "haff_phi_scan_xi": xs, "haff_phi_scan_members": Ms,
+             "haff_equilibrate": float(sz["equilibrate"]),
+             "haff_stop_reasons": ",".join(sorted(reasons)),
+             "haff_setup_seconds": clock.setup}
+    return data, coords, rows, attrs
+
+
+def exp_hcs(sz, seed):
+    """Temperature ratio γ = T_heavy/T_light of the cooling 1:4 mixture (half heavy, equal
+    radii, periodic, φ) against Garzó–Dufty's homogeneous cooling state (module doc): γ of a
+    run is its mean over the samples with K_relax ≤ K ≤ K_end collisions per disk."""
+    xis = [float(v) for v in sz["xi"]]
+    Ns = [int(v) for v in sz["N"]]
+    M = int(sz["members"])
+    phi = float(sz["phi"])
+    mr = float(sz["mass_ratio"])
+    shape = (len(xis), len(Ns))
+    gam, sem, err, wall = (np.full(shape, np.nan) for _ in range(4))
+    theory = np.array([hcs_temperature_ratio(1.0, mr, 0.5, xi) for xi in xis])
+    clock = _Clock()
+    reasons = set()
+    rows = []
+    for a, xi in enumerate(xis):
+        for b, N in enumerate(Ns):
+            r = math.sqrt(phi / (math.pi * N))
+            # time grid from Haff's τ of a one-mass gas of the mean mass (only the spacing)
+            tau = haff_tau(xi, float(N), 2 * r, phi, 1.0, 0.5 * (1.0 + mr))
+            omega0 = float(enskog_frequency(float(N), 2 * r, phi, 1.0, 0.5 * (1.0 + mr)))
+            kmax = float(sz["K_end"])
+            t_end = 4.0 * tau * (math.exp(kmax * (1 - xi * xi) / 4.0) - 1.0)
+            times = np.linspace(0.0, t_end, 801)
+            g_members = np.full(M, np.nan)
+            s0 = clock.seconds
+            for k in range(M):
+                st = _cooling_start(N, phi, _member_seed(seed, 1000 * b + k), clock,
+                                    float(sz["equilibrate"]), mass_ratio=mr)
+                heavy = st.species == 1
+                vals = []
+
+                def on_sample(t, s, c, heavy=heavy, vals=vals):
+                    if c["mean_collisions"] < float(sz["K_relax"]):
+                        return
+                    e = 0.5 * s.mass * (s.vx ** 2 + s.vy ** 2)
+                    vals.append(e[heavy].mean() / e[~heavy].mean())
+
+                res = clock.run(st, xi=xi, tc=1e-6 / omega0, until_mean_collisions=kmax,
+                                until_time=float(times[-1]), sample_times=times,
+                                on_sample=on_sample)
+                reasons.add(res.stop_reason)
+                if vals:
+                    g_members[k] = float(np.mean(vals))
+            wall[a, b] = clock.seconds - s0
+            gam[a, b] = np.nanmean(g_members)
+            sem[a, b] = np.nanstd(g_members, ddof=1) / math.sqrt(M) if M > 1 else np.nan
+            err[a, b] = abs(gam[a, b] / theory[a] - 1.0)
+            rows.append(_row(f"hcs xi={xi:g}", "N", N, "|gamma/gamma_GD - 1|", err[a, b],
+                             wall[a, b], sem[a, b] / theory[a]))
+    E = "hcs"
+    dims2 = ("hcs_xi", "hcs_N")
+    data = {
+        "hcs_gamma": _var(dims2, gam, "1", "measured T_heavy/T_light (mean over members)", E),
+        "hcs_gamma_sem": _var(dims2, sem, "1", "standard error of T_heavy/T_light", E),
+        "hcs_gamma_theory": _var("hcs_xi", theory, "1",
+                                 "Garzo-Dufty homogeneous cooling state T_heavy/T_light "
+                                 "(Maxwellian approximation, d = 2)", E),
+        "hcs_rel_error": _var(dims2, err, "1", "|gamma/gamma_GD - 1|", E),
+        "hcs_wall_seconds": _var(dims2, wall, "s", "wall seconds of the members", E),
+    }
+    coords = {"hcs_xi": _coord("hcs_xi", xis, "1", "restitution coefficient"),
+              "hcs_N": _coord("hcs_N", Ns, "1", "number of disks")}
+    attrs = {"hcs_phi": phi, "hcs_members": M, "hcs_mass_ratio": mr,
+             "hcs_K_relax": float(sz["K_relax"]), "hcs_K_end": float(sz["K_end"]),
+             "hcs_stop_reasons": ",".join(sorted(reasons)), "hcs_setup_seconds": clock.setup}
+    return data, coords, rows, attrs
+
+
+def exp_crater(sz, seed, bed_cache):
+    """The seed's crater (§3.5: 1000 bed disks, M/m = 25, R/r = 5, v0 = 5, ξ = 0.5, until 10 %
+    of the energy is left): the standard error of the mean crater size against the number of
+    members (at t_c = ``tc_point``), and the crater size against t_c (paired with the same
+    beds; the shift is against the smallest positive t_c)."""
+    from . import configs, scenes
+
+    M = int(sz["members"])
+    Mt = min(int(sz["tc_members"]), M)
+    tcs = [float(v) for v in sz["tc"]]
+    tpoint = float(sz["tc_point"])
+    if tpoint not in tcs:
+        tcs = sorted(set(tcs) | {tpoint})
+    t0 = _time.perf_counter()
+    for k in range(M):
+        configs.crater_bed(1000, scenes.member_seed(seed, k), root=bed_cache)
+    setup = _time.perf_counter() - t0
+
+    def point(tc, k):
+        t = _time.perf_counter()
+        ds = scenes.run_scene("crater", seed=seed, member=k, tc=tc, bed_cache=bed_cache)
+        return float(ds.crater_size), _time.perf_counter() - t, ds.attrs["stop_reason"], \
+            int(ds.attrs["events"])
+
+    size = np.full((len(tcs), M), np.nan)
+    sec = np.full((len(tcs), M), np.nan)
+    events = np.full((len(tcs), M), np.nan)
+    reasons = [dict() for _ in tcs]
+    for i, tc in enumerate(tcs):
+        for k in range(M if tc == tpoint else Mt):
+            size[i, k], sec[i, k], why, events[i, k] = point(tc, k)
+            reasons[i][why] = reasons[i].get(why, 0) + 1
+    ip = tcs.index(tpoint)
+    ens = [int(m) for m in sz["ensemble"] if 2 <= int(m) <= M]
+    sem_m = np.array([size[ip, :m].std(ddof=1) / math.sqrt(m) for m in ens])
+    mean_m = np.array([size[ip, :m].mean() for m in ens])
+    wall_m = np.array([np.sum(sec[ip, :m]) for m in ens])
+    pos = [t for t in tcs if t > 0]
+    iref = tcs.index(min(pos))
+    sz_tc = np.nanmean(size[:, :Mt], axis=1)
+    sz_sem = np.nanstd(size[:, :Mt], axis=1, ddof=1) / math.sqrt(Mt)
+    diff = size[:, :Mt] - size[iref, :Mt][None, :]
+    shift = np.abs(np.mean(diff, axis=1))
+    shift_sem = np.std(diff, axis=1, ddof=1) / math.sqrt(Mt)
+    shift[iref] = np.nan
+    shift_sem[iref] = np.nan
+    wall_tc = np.nansum(sec[:, :Mt], axis=1)
+    ev_tc = np.nanmean(events[:, :Mt], axis=1)
+    why = [",".join(f"{k}:{v}" for k, v in sorted(r.items())) for r in reasons]
+    rows = [_row("crater", f"members (tc={tpoint:g})", m, "standard error of crater size",
+                 sem_m[j], wall_m[j]) for j, m in enumerate(ens)]
+    for i, tc in enumerate(tcs):
+        rows.append(_row("crater", f"tc ({Mt} members)", tc,
+                         f"|size - size(tc={tcs[iref]:g})| (size {sz_tc[i]:.3f}; "
+                         f"{why[i]})", shift[i] if i != iref else 0.0, wall_tc[i],
+                         shift_sem[i]))
+    E = "crater"
+    data = {
+        "crater_sem": _var("crater_members", sem_m, "1",
+                           "standard error of the mean crater size over M members", E),
+        "crater_mean": _var("crater_members", mean_m, "1", "mean crater size of M members", E),
+        "crater_wall_seconds": _var("crater_members", wall_m, "s",
+                                    "wall seconds of M members", E),
+        "crater_size_tc": _var("crater_tc", sz_tc, "1", "mean crater size", E),
+        "crater_size_tc_sem": _var("crater_tc", sz_sem, "1", "standard error of it", E),
+        "crater_tc_shift": _var("crater_tc", shift, "1",
+                                "|mean paired difference of the crater size from the "
+                                "smallest positive tc|", E),
+        "crater_tc_shift_sem": _var("crater_tc", shift_sem, "1",
+                                    "standard error of the paired difference", E),
+        "crater_tc_wall_seconds": _var("crater_tc", wall_tc, "s",
+                                       f"wall seconds of {Mt} members", E),
+        "crater_tc_events": _var("crater_tc", ev_tc, "1", "mean events per run", E),
+        "crater_tc_stop_reasons": _var("crater_tc", np.array(why, dtype=object), "1",
+                                       "stop reasons (reason:count)", E),
+    }
+    coords = {"crater_members": _coord("crater_members", ens, "1", "ensemble members"),
+              "crater_tc": _coord("crater_tc", tcs, U_TIME, "TC model contact time")}
+    attrs = {"crater_tc_reference": tcs[iref], "crater_tc_point": tpoint,
+             "crater_bed_cache": str(bed_cache), "crater_setup_seconds": setup}
+    return data, coords, rows, attrs
+
+
+# ============================================================================= report
+
+def _warm():
+    """Compile (or load) every kernel the report uses, so no timing includes compilation."""
+    from . import configs, make_state, run
+
+    st, _ = configs.make_packing(60, 0.3, None, "rsa", 0, velocities="speed", v0=1.0)
+    run(st, until_mean_collisions=2, progress=False)
+    run(st, xi=0.5, tc=1e-4, until_mean_collisions=2, progress=False)
+    run(st.replace(boundary="periodic"), xi=0.9, tc=1e-6, until_mean_collisions=2,
+        sample_times=[0.01], on_sample=lambda *a: None, progress=False)
+    pair = make_state([0.0, -0.5], [0.0, 0.05], [0.0, 1.0], [0.0, 0.0], [0.1, 0.001],
+                      [1e6, 1.0], boundary="open")
+    run(pair, progress=False)
+
+
+def build(quick=False, sizes=None, seed=SEED, bed_cache="results/packings",
+          experiments=None, log=None):
+    """Run the experiments; return (Dataset, rows of the table)."""
+    import xarray as xr
+    from . import __version__, source_hash
+    from .scenes import git_commit
+
+    sz = _sizes(quick, sizes)
+    todo = list(EXPERIMENTS if experiments is None else experiments)
+    load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
+    t_all = _time.perf_counter()
+    _warm()
+    seeds = {e: int(seed) + SEED_OFFSETS.get(e, 0) for e in EXPERIMENTS}
+    data, coords, rows = {}, {}, []
+    attrs = {"title": "error against run time (work-precision) of the hard-disk experiments",
+             "source": "engine.worktime", "Conventions": "CF-1.8",
+             "quick": int(bool(quick)), "sizes": json.dumps({e: sz[e] for e in todo}),
+             "experiments": ",".join(todo), "seed": int(seed),
+             "engine_version": __version__, "engine_source_hash": source_hash(),
+             "git_commit": git_commit(), "load_average": np.array(load, np.float64),
+             "cpu_count": os.cpu_count() or 0, "python_version": platform.python_version(),
+             "numpy_version": np.__version__, "platform": platform.platform(),
+             "wall_seconds_definition": "perf_counter around the engine calls, compilation "
+             "and random starts excluded (see engine/worktime.py)"}
+    for e in EXPERIMENTS:
+        attrs[f"seed_{e}"] = seeds[e]
+    for e in todo:
+        t0 = _time.perf_counter()
+        if e == "scattering":
+            out = exp_scattering(sz[e], seeds[e])
+        elif e == "gas":
+            out = exp_gas(sz[e], seeds[e])
+        elif e == "mixture":
+            out = exp_mixture(sz[e], seeds[e])
+        elif e == "energy":
+            out = exp_energy(sz[e], seeds[e])
+        elif e == "haff":
+            out = exp_haff(sz[e], seeds[e])
+        elif e == "hcs":
+            out = exp_hcs(sz[e], seeds[e])
+        elif e == "crater":
+            out = exp_crater(sz[e], seeds[e], bed_cache)
+        else:
+            raise ValueError(f"unknown experiment {e!r}")
+        d, c, r, a = out
+        data.update(d)
+        coords.update(c)
+        rows += r
+        attrs.update(a)
+        attrs[f"{e}_total_seconds"] = _time.perf_counter() - t0
+        if log is not None:
+            log(f"{e}: {_time.perf_counter() - t0:.1f} s")
+    attrs["total_seconds"] = _time.perf_counter() - t_all
+    attrs["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    ds = xr.Dataset(data_vars=data, coords=coords, attrs=attrs)
+    return ds, rows
+
+
+def _fmt(v) -> str:
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "-"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if v == 0:
+        return "0"
+    return f"{v:.3g}"
+
+
+def _cell(text) -> str:
+    """Text for a markdown table cell (a literal | would end the cell)."""
+    return str(text).replace("|", "\\|")
+
+
+def markdown(ds, rows) -> str:
+    a = ds.attrs
+    lines = ["# Error against run time", "",
+             f"engine {a['engine_version']} (source {a['engine_source_hash']}, git "
+             f"{a['git_commit']}), created {a['created']}, "
+             f"{'quick' if a['quick'] else 'full'} sizes, base seed {a['seed']} "
+             f"(experiment seeds: " + ", ".join(f"{e} {a['seed_' + e]}" for e in EXPERIMENTS)
+             + f"); load average at start {', '.join(f'{x:.2f}' for x in a['load_average'])} "
+             f"on {a['cpu_count']} CPUs; whole report {a['total_seconds']:.0f} s.", "",
+             "Wall seconds: perf_counter around the engine calls (compilation and random "
+             "starts excluded); where a knob value continues a trajectory (K, collisions) the "
+             "seconds are those spent up to it.  ± is the standard error over members where "
+             "there is one.  See engine/worktime.py for every definition.", "",
+             "| experiment | knob | value | error measure | error | ± | wall s |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['experiment']} | {r['knob']} | {_fmt(r['value'])} | "
+                     f"{_cell(r['measure'])} | {_fmt(r['error'])} | {_fmt(r['sem'])} | "
+                     f"{r['wall']:.3g} |")
+    notes = []
+    if "scat_mass_ratio_floor" in a:
+        notes.append(f"scattering: |θ − θ_exact| has the floor of the finite mass ratio "
+                     f"m2/m1 = {a['scat_mass_ratio_floor']:g} (physics, not error).")
+    if "gas_ks_floor" in ds:
+        notes.append(f"gas: the KS floor of the pooled sample is "
+                     f"{float(ds.gas_ks_floor[0]):.3g} (0.8687/√n).")
+    if "energy_rel_error" in ds:
+        c = ds.energy_collisions.values.astype(float)
+        er = ds.energy_rel_error.values
+        ok = er > 0
+        if ok.sum() >= 2:
+            slope = np.polyfit(np.log(c[ok]), np.log(er[ok]), 1)[0]
+            notes.append(f"energy: |E/E0 − 1| grows like collisions^{slope:.2f} "
+                         f"(a random walk of round-off would give 0.5); "
+                         f"{er[-1]:.3g} after {c[-1]:.0e} collisions, "
+                         f"{er[-1] / c[-1]:.2g} per collision.")
+    if "hcs_gamma_theory" in ds:
+        notes.append("hcs: γ_GD = " + ", ".join(
+            f"{float(g):.4f} (ξ = {float(x):g})"
+            for x, g in zip(ds.hcs_xi.values, ds.hcs_gamma_theory.values))
+            + "; measured γ = " + ", ".join(
+            f"{float(g):.4f} ± {float(s):.4f} (ξ = {float(x):g}, N = {int(nn)})"
+            for x, gg, ss in zip(ds.hcs_xi.values, ds.hcs_gamma.values, ds.hcs_gamma_sem.values)
+            for nn, g, s in zip(ds.hcs_N.values, gg, ss)) + ".")
+    for k in ("gas", "mix", "energy", "haff", "hcs"):
+        if f"{k}_stop_reasons" in a:
+            notes.append(f"{k} stop reasons: {a[k + '_stop_reasons']}.")
+    if notes:
+        lines += ["", "Notes:", ""] + [f"- {s}" for s in notes]
+    return "\n".join(lines) + "\n"
+
+
+def _panel(ax, x, y, labels, label=None, fmt="o-", **kw):
+    x = np.asarray(x, dtype=np.float64)
+    y = np.asarray(y, dtype=np.float64)
+    tiny = 1e-17
+    yy = np.where(y > 0, y, tiny)
+    ok = np.isfinite(x) & np.isfinite(y) & (x > 0)
+    ax.plot(x[ok], yy[ok], fmt, label=label, ms=3, lw=1, **kw)
+    for xi, yi, lab, o in zip(x, yy, labels, ok):
+        if o:
+            ax.annotate(lab, (xi, yi), textcoords="offset points", xytext=(3, 3), fontsize=6)
+
+
+def figure(ds, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter
+
+    panels = []
+
+    if "scat_wall_seconds" in ds:
+        def p_scat(ax):
+            w = ds.scat_wall_seconds.values
+            lab = [f"{int(v)}" for v in ds.scat_n_b.values]
+            _panel(ax, w, ds.scat_max_error_two_body.values, lab, "max |θ−θ_2body|")
+            _panel(ax, w, ds.scat_rms_error_two_body.values, [""] * len(w), "RMS |θ−θ_2body|",
+                   "s--")
+            _panel(ax, w, ds.scat_max_error_exact.values, [""] * len(w), "max |θ−θ_exact|",
+                   "^-")
+            _panel(ax, w, ds.scat_curve_error.values, lab, "RMS of θ(b) curve (interp.)",
+                   "d-")
+            ax.axhline(ds.attrs["scat_mass_ratio_floor"], color="grey", lw=0.5, ls=":")
+            ax.set_title("scattering (knob: number of b)", fontsize=8)
+            ax.set_ylabel("angle error (rad)")
+        panels.append(p_scat)
+
+    if "gas_ks" in ds:
+        def p_gas(ax):
+            _panel(ax, ds.gas_wall_seconds.values, ds.gas_ks.values,
+                   [f"K={v:g}" for v in ds.gas_K.values], "vs K")
+            ax.axhline(float(ds.gas_ks_floor[0]), color="grey", lw=0.5, ls=":")
+            _panel(ax, ds.gas_wall_seconds_ensemble.values, ds.gas_ks_ensemble.values,
+                   [f"M={v}" for v in ds.gas_members.values], "vs members", "s-")
+            _panel(ax, ds.gas_wall_seconds_ensemble.values, ds.gas_ks_ensemble_floor.values,
+                   [""] * ds.sizes["gas_members"], "floor 0.87/√n", "k:")
+            ax.set_title("gas: KS to 2D Maxwell–Boltzmann", fontsize=8)
+            ax.set_ylabel("KS distance")
+        panels.append(p_gas)
+
+    if "mix_ks" in ds:
+        def p_mix(ax):
+            w = ds.mix_wall_seconds.values
+            lab = [f"K={v:g}" for v in ds.mix_K.values]
+            _panel(ax, w, ds.mix_ks.values[:, 0], lab, "KS light")
+            _panel(ax, w, ds.mix_ks.values[:, 1], [""] * len(w), "KS heavy", "s-")
+            _panel(ax, w, ds.mix_energy_ratio_error.values, [""] * len(w),
+                   "|E_l/E_h − 1|", "^-")
+            _panel(ax, w, ds.mix_energy_ratio_sem.values, [""] * len(w), "s.e. of E_l/E_h",
+                   "k:")
+            ax.set_title("mixture 1:4 (knob: K)", fontsize=8)
+            ax.set_ylabel("KS distance / ratio error")
+        panels.append(p_mix)
+
+        def p_mix_m(ax):
+            w = ds.mix_wall_seconds_ensemble.values
+            lab = [f"M={v}" for v in ds.mix_members.values]
+            _panel(ax, w, ds.mix_ks_ensemble.values[:, 0], lab, "KS light")
+            _panel(ax, w, ds.mix_ks_ensemble.values[:, 1], [""] * len(w), "KS heavy", "s-")
+            ax.set_title(f"mixture at K={float(ds.mix_K[-1]):g} (knob: members)", fontsize=8)
+            ax.set_ylabel("KS distance")
+        panels.append(p_mix_m)
+
+    if "energy_rel_error" in ds:
+        def p_energy(ax):
+            _panel(ax, ds.energy_wall_seconds.values, ds.energy_rel_error.values,
+                   [f"{v:.0e}" for v in ds.energy_collisions.values], "|E/E0 − 1|")
+            c = ds.energy_collisions.values.astype(float)
+            ax.plot(ds.energy_wall_seconds.values, 2.2e-16 * np.sqrt(c), "k:", lw=0.8,
+                    label="ε √collisions")
+            ax.plot(ds.energy_wall_seconds.values, 2.2e-16 * c, "k--", lw=0.8,
+                    label="ε × collisions")
+            ax.set_title("energy at ξ = 1 (knob: collisions)", fontsize=8)
+            ax.set_ylabel("relative energy error")
+        panels.append(p_energy)
+
+    if "haff_deviation_few" in ds:
+        for a_, xi in enumerate(ds.haff_xi.values):
+            def p_haff(ax, a_=a_, xi=xi):
+                w = ds.haff_wall_seconds.values[a_]
+                lab = [f"N={v}" for v in ds.haff_N.values]
+                tf = json.loads(ds.attrs["sizes"])["haff"]
+                _panel(ax, w, ds.haff_deviation_few.values[a_], lab,
+                       f"t ≤ {tf['t_few']:g}τ")
+                _panel(ax, w, ds.haff_deviation_all.values[a_], [""] * len(w),
+                       f"t ≤ {tf['t_max']:g}τ", "s-")
+                _panel(ax, w, ds.haff_noise.values[a_], [""] * len(w), "s.e.", "k:")
+                ax.set_title(f"Haff's law, ξ = {xi:g} (knob: N)", fontsize=8)
+                ax.set_ylabel("max |T/T_Haff − 1|")
+            panels.append(p_haff)
+
+    if "haff_phi_scan_deviation" in ds:
+        def p_haff_phi(ax):
+            w = ds.haff_phi_scan_wall_seconds.values
+            _panel(ax, w, ds.haff_phi_scan_deviation.values,
+                   [f"φ={v:g}" for v in ds.haff_phi.values], "max |T/T_Haff − 1|")
+            _panel(ax, w, ds.haff_phi_scan_noise.values, [""] * len(w), "s.e.", "k:")
+            _panel(ax, w, np.abs(ds.haff_omega_ratio.values - 1.0), [""] * len(w),
+                   "control ξ=1: |ω/ω_Enskog − 1|", "x--")
+            ax.set_title(f"Haff, ξ = {ds.attrs['haff_phi_scan_xi']:g}, N = "
+                         f"{ds.attrs['haff_phi_scan_N']} (knob: φ)", fontsize=8)
+            ax.set_ylabel(f"max |T/T_Haff − 1|, t ≤ {float(ds.haff_t_few[-1]):g}τ")
+        panels.append(p_haff_phi)
+
+    if "hcs_rel_error" in ds:
+        def p_hcs(ax):
+            for a_, xi in enumerate(ds.hcs_xi.values):
+                w = ds.hcs_wall_seconds.values[a_]
+                _panel(ax, w, ds.hcs_rel_error.values[a_], [f"N={v}" for v in ds.hcs_N.values],
+                       f"ξ = {xi:g}", ["o-", "s-", "^-"][a_ % 3])
+                _panel(ax, w, ds.hcs_gamma_sem.values[a_] / ds.hcs_gamma_theory.values[a_],
+                       [""] * len(w), f"s.e. ξ = {xi:g}", "k:")
+            ax.set_title("mixture HCS T_h/T_l vs Garzó–Dufty (knob: N)", fontsize=8)
+            ax.set_ylabel("|γ/γ_GD − 1|")
+        panels.append(p_hcs)
+
+    if "crater_sem" in ds:
+        def p_crater(ax):
+            _panel(ax, ds.crater_wall_seconds.values, ds.crater_sem.values,
+                   [f"M={v}" for v in ds.crater_members.values], "s.e. of size")
+            ax.set_title("crater size (knob: members)", fontsize=8)
+            ax.set_ylabel("standard error")
+        panels.append(p_crater)
+
+        def p_crater_tc(ax):
+            _panel(ax, ds.crater_tc_wall_seconds.values, ds.crater_tc_shift.values,
+                   [f"{v:g}" for v in ds.crater_tc.values], "|Δ size|", "o")
+            _panel(ax, ds.crater_tc_wall_seconds.values, ds.crater_tc_shift_sem.values,
+                   [""] * ds.sizes["crater_tc"], "s.e.", "kx")
+            ax.set_title(f"crater: size vs t_c (ref {ds.attrs['crater_tc_reference']:g})",
+                         fontsize=8)
+            ax.set_ylabel("|size − size(ref)|")
+        panels.append(p_crater_tc)
+
+    ncol = 4
+    nrow = max(1, math.ceil(len(panels) / ncol))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.3 * nrow), squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for p, ax in zip(panels, axes.flat):
+        p(ax)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.set_xlabel("wall seconds")
+        ax.tick_params(labelsize=7)
+        ax.grid(True, which="major", lw=0.3, alpha=0.5)
+        ax.legend(fontsize=6, loc="best")
+    fig.suptitle("Error against run time" + (" (quick sizes)" if ds.attrs["quick"] else ""),
+                 fontsize=10)
+    fig.tight_layout()
+    from .io import atomic_path
+    with atomic_path(path, suffix=".png") as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+
+
+def write(ds, rows, out_nc=None, out_md=None, out_png=None):
+    from .io import to_netcdf, write_text
+    if out_nc:
+        to_netcdf(ds, out_nc)
+    if out_md:
+        write_text(out_md, markdown(ds, rows))
+    if out_png:
+        figure(ds, out_png)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m engine.worktime",
+                                description="Error against run time of the experiments "
+                                "(work-precision report).")
+    p.add_argument("--out-nc", help="netCDF file to write")
+    p.add_argument("--out-md", help="markdown table to write")
+    p.add_argument("--out-png", help="figure to write")
+    p.add_argument("--quick", action="store_true", help="small sizes (tests, CI; ~30 s)")
+    p.add_argument("--sizes", default=None, metavar="JSON",
+                   help='overrides of the sizes, e.g. \'{"gas": {"members": 8}}\'')
+    p.add_argument("--seed", type=int, default=SEED, help=f"base seed (default {SEED})")
+    p.add_argument("--bed-cache", default="results/packings",
+                   help="folder of the cached crater beds (default results/packings)")
+    p.add_argument("--experiments", default=None,
+                   help="comma-separated subset of " + ",".join(EXPERIMENTS))
+    a = p.parse_args(argv)
+    try:
+        sizes = json.loads(a.sizes) if a.sizes else None
+        exps = None if not a.experiments else [e for e in a.experiments.split(",") if e]
+        for e in exps or []:
+            if e not in EXPERIMENTS:
+                raise ValueError(f"unknown experiment {e!r}; known: {', '.join(EXPERIMENTS)}")
+        _sizes(a.quick, sizes)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+    def log(msg):
+        print(msg, flush=True)
+
+    ds, rows = build(a.quick, sizes, a.seed, a.bed_cache, exps, log=log)
+    write(ds, rows, a.out_nc, a.out_md, a.out_png)
+    print(f"done in {ds.attrs['total_seconds']:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

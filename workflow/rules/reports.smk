@@ -1,0 +1,67 @@
+"""Reports: error against run time (engine/worktime.py) and the engine's stability cases
+(engine/stability.py), under OUT/reports/.
+
+    snakemake --cores 2 reports
+
+Both jobs are single processes (one core each), so with --cores 2 they run side by side
+(measured: ~2 min and ~20 s at the full sizes).  Optional config, read by the scripts (either
+section may be left out, or given under ``reports:`` when that is a mapping)::
+
+    worktime:
+      quick: false          # the report's small sizes (CI), ~15 s instead of ~2 min
+      seed: 6000            # base seed of every random choice in the report
+      sizes: {}             # overrides of engine.worktime.FULL, e.g. {gas: {members: 8}}
+    stability:
+      quick: false          # shrink the long stability cases
+
+The crater beds of the report are cached packings in results/packings (where rule packing
+puts them); the report makes any that are missing itself, under seeds no other rule uses.
+"""
+
+
+rule reports:
+    input:
+        f"{OUT}/reports/error_vs_runtime.nc",
+        f"{OUT}/reports/error_vs_runtime.md",
+        f"{OUT}/reports/error_vs_runtime.png",
+        f"{OUT}/reports/stability.md",
+        f"{OUT}/reports/stability.nc",
+
+
+rule report_error_vs_runtime:
+    input:
+        flag=NUMBA_FLAG,
+        engine=ENGINE_SOURCES,
+    output:
+        nc=f"{OUT}/reports/error_vs_runtime.nc",
+        md=f"{OUT}/reports/error_vs_runtime.md",
+        png=f"{OUT}/reports/error_vs_runtime.png",
+    log:
+        f"{LOGS}/reports/error_vs_runtime.log",
+    params:
+        bed_cache="results/packings",
+    resources:
+        runtime=15,
+        mem_mb=2000,
+    conda:
+        "../envs/hardisks.yaml"
+    script:
+        "../scripts/report_worktime.py"
+
+
+rule report_stability:
+    input:
+        flag=NUMBA_FLAG,
+        engine=ENGINE_SOURCES,
+    output:
+        md=f"{OUT}/reports/stability.md",
+        nc=f"{OUT}/reports/stability.nc",
+    log:
+        f"{LOGS}/reports/stability.log",
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    conda:
+        "../envs/hardisks.yaml"
+    script:
+        "../scripts/report_stability.py"
