@@ -1,0 +1,47 @@
+"""Reproduce every figure of Lauten's "Event-driven simulations of particles in a box".
+
+    snakemake --cores 2                                   # the paper's experiments
+    snakemake --cores 2 --configfile config/quick.yaml    # small sizes, same rules (CI)
+
+The experiments are set in config/config.yaml (checked against
+workflow/schemas/config.schema.yaml); the rules live in workflow/rules/*.smk, their scripts in
+workflow/scripts/.  Everything is written under the config's ``outdir`` (default results/),
+the cached packings under results/packings/.
+"""
+
+from pathlib import Path
+
+from snakemake.utils import min_version, validate
+
+min_version("8.0")
+
+
+configfile: "config/config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+# common.smk first (helpers and constants), then this project's rule files in pipeline order,
+# then any other rule file (packings.smk, and later ones such as reports.smk) by name.
+_OWN_RULES = ["common", "engine", "scattering", "gases", "crater", "figures"]
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/engine.smk"
+include: "workflow/rules/scattering.smk"
+include: "workflow/rules/gases.smk"
+include: "workflow/rules/crater.smk"
+include: "workflow/rules/figures.smk"
+
+
+for _smk in sorted(Path(workflow.basedir, "workflow", "rules").glob("*.smk")):
+    if _smk.stem not in _OWN_RULES:
+
+        include: str(_smk)
+
+
+rule all:
+    default_target: True
+    input:
+        all_targets(),

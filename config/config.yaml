@@ -1,0 +1,63 @@
+# The paper's five experiments (Lauten, "Event-driven simulations of particles in a box").
+#
+# Checked against workflow/schemas/config.schema.yaml: an unknown key or a bad value stops the
+# workflow before any job runs.  The `params` of an experiment go to its scene unchanged
+# (`python -m engine scene NAME --set key=value`, see `python -m engine scene NAME --params`
+# for every parameter and its default); the other keys shape the pipeline: ensemble members,
+# seeds, sweeps.  Member k of an experiment runs with (seed, member = k): its own random
+# stream, the same start whatever else changes.
+
+outdir: results          # everything goes below this folder (cached beds: results/packings)
+formats: [png, pdf]      # figure formats (the crater animation is a GIF)
+reports: true            # `all` includes rule `reports` (reports.smk); or a mapping of
+                         # the reports' settings, e.g. {worktime: {quick: true}}
+
+# Figure 1 (seed 3.1): a light disk (r2 = 0.001, m2 = 1, v = (1, 0)) hits a heavy one
+# (r1 = 0.1, m1 = 1e6) at rest.  One job runs every impact parameter b: b_inside values
+# evenly over [0, R12] (R12 = r1 + r2, both ends included) and b_beyond x R12 (no collision).
+scattering:
+  b_inside: 41
+  b_beyond: [1.01, 1.05, 1.1, 1.2, 1.4]
+  params: {r1: 0.1, m1: 1.0e+6, r2: 0.001, m2: 1, v: 1}
+
+# Figure 2 (seed 3.2): 1000 equal disks (m = 1, r = 0.001) at speed 1 in random directions,
+# run to 50 collisions per disk (the 2D Maxwell-Boltzmann law is reached after ~10);
+# "the system ran 15 times".
+gas:
+  members: 15
+  seed: 1000
+  params: {n: 1000, radius: 0.001, v0: 1, mean_collisions: 50}
+
+# Figure 3 (seed 3.3): the same with half the disks (at random) of mass 4 m0; 5 runs.
+mixture:
+  members: 5
+  seed: 2000
+  params: {n: 1000, radius: 0.001, v0: 1, mass_ratio: 4, fraction_heavy: 0.5,
+           mean_collisions: 50}
+
+# Figure 4 (seed 3.4): mean kinetic energy of each species over time for each xi (TC model
+# with tc where xi < 1), sampled at `samples` times in [0, t_end]; members give error bars.
+energy_decay:
+  xi: [1, 0.9, 0.8]
+  members: 5
+  seed: 3000
+  params: {n: 1000, radius: 0.001, v0: 1, mass_ratio: 4, fraction_heavy: 0.5, t_end: 20,
+           samples: 201, tc: 1.0e-8}
+
+# Figures 5, 6 (seed 3.5): a projectile of mass M = mass_ratio m and radius R = radius_ratio r,
+# speed v0 = 5 downward from (0.5, 0.75), hits a bed of n = 1000 disks at rest (phi = 1/2 in
+# the lower half, r = (4 pi n)^-1/2) with restitution xi, until 10 % of the energy is left.
+# Three one-dimensional sweeps around the paper's point (M = 25 m, R = 5 r, xi = 0.5); the
+# point joins every sweep and runs once.  Member k of every sweep point falls into the same
+# bed (cached by rule packing under results/packings), so the sweeps compare like with like.
+# The projectile must fit between the bed and the lid: R < 0.25, i.e. R/r < 28 at n = 1000.
+crater:
+  members: 10
+  seed: 0
+  point: {mass_ratio: 25, radius_ratio: 5, xi: 0.5}
+  sweeps:
+    mass_ratio: [1, 2, 4, 7, 10, 15, 20, 30, 40, 50]
+    radius_ratio: [1, 2, 3, 4, 7, 10, 13, 16, 20, 24, 27]
+    xi: [0.1, 0.3, 0.7, 0.9]
+  animation: {member: 0, snapshots: 80, fps: 16}   # the GIF: the paper's point
+  params: {n: 1000, v0: 5, energy_fraction: 0.1, tc: 1.0e-6}

@@ -1,0 +1,33 @@
+# Small sizes for CI and tests, through the same rules as config/config.yaml (which this file
+# overrides key by key):  snakemake --cores 2 --configfile config/quick.yaml
+# Everything goes to results/quick, so the quick run never replaces the paper's figures.
+
+outdir: results/quick
+formats: [png]
+reports: {worktime: {quick: true}, stability: {quick: true}}
+
+scattering:
+  b_inside: 11
+  b_beyond: [1.1]
+
+gas:
+  members: 2
+  params: {n: 150, mean_collisions: 20}
+
+mixture:
+  members: 2
+  params: {n: 150, mean_collisions: 20}
+
+energy_decay:
+  members: 2
+  params: {n: 150, t_end: 10, samples: 51}
+
+# a bed of 200 disks has r = (4 pi 200)^-1/2 = 0.020: the projectile fits for R/r < 12.5
+crater:
+  members: 2
+  sweeps:
+    mass_ratio: [1, 25, 50]
+    radius_ratio: [2, 5, 10]
+    xi: [0.3, 0.5, 0.8]
+  animation: {member: 0, snapshots: 20, fps: 10}
+  params: {n: 200}

@@ -1,0 +1,153 @@
+"""The Snakemake pipeline, end to end, on the quick config in a temporary copy of the project.
+
+One run of ``snakemake --cores 2 --configfile config/quick.yaml`` (module fixture), then:
+every merged dataset and figure exists and reopens; a second run has nothing to do; a deleted
+sweep point is remade by exactly one job; a changed sweep value reruns only its point and
+what is downstream; a config that breaks the schema is refused with a message; the linter
+passes.  The engine is imported from the installed package and its numba cache is the
+project's (engine sets NUMBA_CACHE_DIR next to the package), so compilation is shared.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+COPY = ("Snakefile", "workflow", "config", "profiles")
+
+MERGED = ["scattering/scattering.nc", "gas/gas.nc", "mixture/mixture.nc",
+          "energy_decay/energy_decay.nc", "crater/mass_sweep.nc", "crater/radius_sweep.nc",
+          "crater/xi_sweep.nc"]
+FIGURES = ["fig1_scattering", "fig2_gas_speeds", "fig3_mixture_speeds", "fig4_energy_decay",
+           "fig5_crater_bed", "fig6_crater_size"]
+
+
+def _env():
+    env = dict(os.environ)
+    # the rules' shell commands call `python -m engine`: the venv's python comes first
+    env["PATH"] = str(Path(sys.executable).parent) + os.pathsep + env.get("PATH", "")
+    env.pop("SNAKEMAKE_PROFILE", None)
+    return env
+
+
+def snakemake(cwd, *args, extra_config=(), check=True, timeout=600):
+    # --configfile takes several files in one go (a second --configfile would replace the
+    # first): quick.yaml, then the overrides, merged over config/config.yaml
+    cmd = [sys.executable, "-m", "snakemake", "--configfile", "config/quick.yaml",
+           *map(str, extra_config), *args]
+    p = subprocess.run(cmd, cwd=cwd, env=_env(), capture_output=True, text=True,
+                       timeout=timeout)
+    if check and p.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout}\n{p.stderr}")
+    return p
+
+
+def job_counts(p) -> dict:
+    """{rule: count} from the "Job stats" table of a (dry) run; {} if nothing to be done."""
+    text = p.stdout + p.stderr
+    m = re.search(r"Job stats:\s*\n\s*job\s+count\s*\n[-\s]+\n(.*?)\n\s*total\s+(\d+)", text,
+                  re.S)
+    if not m:
+        assert "Nothing to be done" in text, text
+        return {}
+    counts = {}
+    for line in m.group(1).splitlines():
+        name, count = line.split()
+        counts[name] = int(count)
+    assert sum(counts.values()) == int(m.group(2))
+    return counts
+
+
+@pytest.fixture(scope="module")
+def project(tmp_path_factory):
+    d = tmp_path_factory.mktemp("project")
+    for name in COPY:
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, d / name, ignore=shutil.ignore_patterns("__pycache__"))
+        elif src.exists():
+            shutil.copy2(src, d / name)
+    snakemake(d, "--cores", "2")
+    return d
+
+
+def _outdir(project) -> Path:
+    cfg = yaml.safe_load((project / "config" / "quick.yaml").read_text())
+    return project / cfg["outdir"]
+
+
+def test_every_figure_and_dataset(project):
+    import xarray as xr
+
+    out = _outdir(project)
+    for rel in MERGED:
+        with xr.open_dataset(out / rel) as ds:
+            assert len(ds.data_vars) > 0, rel
+    for name in FIGURES:
+        png = out / "figures" / f"{name}.png"
+        assert png.stat().st_size > 10_000, png
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    gif = out / "figures" / "crater_impact.gif"
+    assert gif.read_bytes()[:6] in (b"GIF89a", b"GIF87a")
+
+
+def test_second_run_has_nothing_to_do(project):
+    assert job_counts(snakemake(project, "-n")) == {}
+
+
+def test_deleted_sweep_point_reruns_one_job(project):
+    members = sorted(_outdir(project).glob("crater/mass_ratio~*/radius_ratio~*/xi~*/"
+                                           "member_*.nc"))
+    assert members
+    target = members[len(members) // 2]
+    target.unlink()
+    rel = str(target.relative_to(project))
+    assert job_counts(snakemake(project, "-n", rel)) == {"crater_member": 1}
+    snakemake(project, "--cores", "2", rel)
+    assert target.exists()
+    # the merged sweeps and figures now are older than the remade member: that is all
+    downstream = job_counts(snakemake(project, "-n"))
+    assert "crater_member" not in downstream and downstream
+    snakemake(project, "--cores", "2")
+    assert job_counts(snakemake(project, "-n")) == {}
+
+
+def test_changed_sweep_value_reruns_only_its_point(project, tmp_path):
+    cfg = yaml.safe_load((project / "config" / "quick.yaml").read_text())
+    masses = list(cfg["crater"]["sweeps"]["mass_ratio"])
+    masses[-1] = masses[-1] + 1
+    changed = tmp_path / "changed.yaml"
+    changed.write_text(yaml.safe_dump({"crater": {"sweeps": {"mass_ratio": masses}}}))
+    counts = job_counts(snakemake(project, "-n", extra_config=[changed]))
+    n_members = cfg["crater"]["members"]
+    assert counts.pop("crater_member") == n_members
+    assert set(counts) <= {"all", "merge_crater_sweep", "fig6_crater_size", "fig5_crater_bed"}
+    assert counts.get("merge_crater_sweep") == 1
+
+
+@pytest.mark.parametrize("bad, words", [
+    ({"gas": {"members": 0}}, "members"),
+    ({"crater": {"sweeps": {"mass_ratio": [1, -3]}}}, "mass_ratio"),
+    ({"gass": {"members": 3}}, "gass"),
+])
+def test_bad_config_is_refused(project, tmp_path, bad, words):
+    f = tmp_path / "bad.yaml"
+    f.write_text(yaml.safe_dump(bad))
+    p = snakemake(project, "-n", extra_config=[f], check=False)
+    assert p.returncode != 0
+    text = p.stdout + p.stderr
+    assert "ValidationError" in text or "validation" in text.lower(), text
+    assert words in text, text
+
+
+def test_lint(project):
+    p = snakemake(project, "--lint", check=False)
+    assert p.returncode == 0, p.stdout + p.stderr

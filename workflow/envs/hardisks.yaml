@@ -1,0 +1,16 @@
+# Software of every rule, for `snakemake --sdm conda` (without it the rules use the current
+# environment, e.g. the project's virtualenv).  The project's own package (engine) is
+# installed into the environment by hardisks.post-deploy.sh.  Mirrors pyproject.toml.
+channels:
+  - conda-forge
+  - nodefaults
+dependencies:
+  - python >=3.11
+  - numpy >=1.26
+  - numba >=0.59
+  - xarray >=2024.1
+  - netcdf4 >=1.6
+  - matplotlib-base >=3.8
+  - pillow
+  - pyyaml
+  - pip

@@ -1,0 +1,235 @@
+"""Helpers shared by the rule files (the output tree, file lists built from the config, and
+the engine's sources, declared as inputs so that an edit to the engine reruns what used it).
+
+Output tree (OUT = config["outdir"], default results)::
+
+    OUT/numba.flag                                            numba compiled once (warm_numba)
+    OUT/scattering/scattering.nc                              figure 1 (one job, every b)
+    OUT/gas/member_{member}.nc          -> OUT/gas/gas.nc     figure 2
+    OUT/mixture/member_{member}.nc      -> OUT/mixture/mixture.nc               figure 3
+    OUT/energy_decay/xi~{xi}/member_{member}.nc -> OUT/energy_decay/energy_decay.nc  figure 4
+    OUT/crater/mass_ratio~{M}/radius_ratio~{R}/xi~{xi}/member_{member}.nc
+                                        -> OUT/crater/{mass,radius,xi}_sweep.nc  figures 5, 6
+    OUT/crater/animation.nc             -> OUT/figures/crater_impact.gif
+    OUT/figures/fig{1..6}_*.{png,pdf}
+    OUT/logs/...                                              one log per job
+"""
+
+import ast
+import math
+from pathlib import Path
+
+import engine
+from engine import scenes as _scenes
+
+OUT = config["outdir"].rstrip("/")
+FIGURES = f"{OUT}/figures"
+LOGS = f"{OUT}/logs"
+SCRIPTS = Path(workflow.basedir, "workflow", "scripts")
+#: the figure scripts' shared modname: an input of every figure rule, so an edit redraws them
+PLOTTING = str(SCRIPTS / "plotting.py")
+
+
+
+def engine_sources(roots=("__main__", "cli", "scenes", "configs", "merge")):
+    """The engine modules a job of this pipeline can run: the package's __init__, the
+    ``roots`` (the command line, the scenes, the packings, the merges) and every engine modname
+    they import, anywhere in their code (imports inside functions too), transitively.
+
+    Files of the installed package, wherever it lives.  Modules that no job imports (reports'
+    helpers, say) are left out, so editing them reruns nothing here.
+    """
+    pkg = Path(engine.__file__).parent
+    todo, seen = ["__init__", *roots], set()
+    while todo:
+        name = todo.pop()
+        if name in seen or not (pkg / f"{name}.py").exists():
+            continue  # already seen, or a name imported from __init__ rather than a module
+        seen.add(name)
+        for node in ast.walk(ast.parse((pkg / f"{name}.py").read_text())):
+            if isinstance(node, ast.ImportFrom):
+                modname = node.module or ""
+                if node.level == 0 and modname.split(".")[0] == "engine":
+                    modname, level = modname.partition(".")[2], 1
+                else:
+                    level = node.level
+                if level == 1:
+                    if modname:
+                        todo.append(modname.split(".")[0])
+                    else:
+                        todo.extend(a.name for a in node.names)
+            elif isinstance(node, ast.Import):
+                todo.extend(a.name.split(".")[1] for a in node.names
+                            if a.name.startswith("engine."))
+    return sorted(str(pkg / f"{n}.py") for n in seen)
+
+
+#: Every job that runs the engine takes its modules as inputs, so an edit to the engine reruns
+#: those jobs and what depends on them (rerun trigger "mtime").  SIMULATION_SOURCES, the
+#: modules the scenes and the merges can reach, for the simulation jobs; ENGINE_SOURCES, every
+#: module of the package, for jobs that run other parts of it (reports).
+SIMULATION_SOURCES = engine_sources()
+ENGINE_SOURCES = sorted(str(p) for p in Path(engine.__file__).parent.glob("*.py"))
+NUMBA_FLAG = f"{OUT}/numba.flag"
+
+# A number in a file name: digits, a point, an exponent (as num() writes it).
+NUMBER = r"[0-9]+(\.[0-9]+)?(e-?[0-9]+)?"
+
+CRATER_PARAMS = ("mass_ratio", "radius_ratio", "xi")
+#: merged file of each crater sweep: OUT/crater/{name}_sweep.nc
+SWEEP_FILES = {"mass_ratio": "mass", "radius_ratio": "radius", "xi": "xi"}
+SWEEP_PARAM = {v: k for k, v in SWEEP_FILES.items()}
+CRATER_POINT = "crater/mass_ratio~{mass_ratio}/radius_ratio~{radius_ratio}/xi~{xi}"
+
+
+wildcard_constraints:
+    member=r"[0-9]+",
+    mass_ratio=NUMBER,
+    radius_ratio=NUMBER,
+    xi=NUMBER,
+
+
+def out(path):
+    """A path below the output folder (config outdir)."""
+    return f"{OUT}/{path}"
+
+
+def logfile(path):
+    """A log file below OUT/logs."""
+    return f"{LOGS}/{path}"
+
+
+def figure(name):
+    """The files of one figure, one per config format."""
+    return [f"{FIGURES}/{name}.{ext}" for ext in config["formats"]]
+
+
+def num(v):
+    """A number as it appears in file names and on the scenes' command line: the shortest
+    decimal that reads back as the same float, without a trailing ".0" (25, 0.5, 1e-05)."""
+    v = float(v)
+    if not math.isfinite(v):
+        raise ValueError(f"not a finite number: {v}")
+    if v == int(v) and abs(v) < 1e15:
+        return str(int(v))
+    return repr(v)
+
+
+def scene_sets(**values):
+    """``--set key=value`` arguments of ``python -m engine scene``: lists comma-separated,
+    numbers through num()."""
+    parts = []
+    for k, v in values.items():
+        if isinstance(v, (list, tuple)):
+            v = ",".join(num(x) for x in v)
+        elif isinstance(v, (int, float)) and not isinstance(v, bool):
+            v = num(v)
+        parts.append(f"--set {k}={v}")
+    return " ".join(parts)
+
+
+def members(experiment):
+    return range(config[experiment]["members"])
+
+
+def experiment_sets(experiment, member, **values):
+    """The ``--set`` arguments of one member of an experiment: its config params, the
+    experiment's seed, the member index and ``values`` (sweep parameters)."""
+    c = config[experiment]
+    return scene_sets(**c["params"], **values, seed=c["seed"], member=int(member))
+
+
+# ------------------------------------------------------------------------- scattering
+
+
+def impact_parameters():
+    """b: ``b_inside`` values evenly over [0, R12] (ends included), then ``b_beyond`` x R12."""
+    c = config["scattering"]
+    p = c["params"]
+    R12 = p.get("r1", 0.1) + p.get("r2", 0.001)
+    k = c["b_inside"]
+    inside = [R12 * i / (k - 1) for i in range(k)]
+    return inside + [R12 * q for q in c["b_beyond"]]
+
+
+# ------------------------------------------------------------------------- the crater sweeps
+
+
+def crater_sweep_values(sweep):
+    """The values of one crater sweep: the config's list and the paper's point, sorted."""
+    c = config["crater"]
+    return sorted({float(v) for v in c["sweeps"][sweep]} | {float(c["point"][sweep])})
+
+
+def crater_sweep_points(sweep):
+    """The sweep points of one crater sweep: the paper's point with one parameter varied, as
+    dicts {mass_ratio, radius_ratio, xi} of file-name strings."""
+    point = {k: num(v) for k, v in config["crater"]["point"].items()}
+    return [dict(point, **{sweep: num(v)}) for v in crater_sweep_values(sweep)]
+
+
+def crater_member_files(sweep):
+    return [
+        out(f"{CRATER_POINT}/member_{{member}}.nc").format(member=m, **p)
+        for p in crater_sweep_points(sweep)
+        for m in members("crater")
+    ]
+
+
+def crater_bed_of(member):
+    """Cached bed of crater member ``member``, made by packings.smk.  Every sweep point of a
+    member falls into the same bed."""
+    c = config["crater"]
+    return str(_scenes.crater_bed_file(c["params"].get("n", 1000), c["seed"], int(member)))
+
+
+def crater_bed(wildcards):
+    return crater_bed_of(wildcards.member)
+
+
+# ------------------------------------------------------------------------- targets
+
+
+def crater_sweeps():
+    return [s for s in CRATER_PARAMS if s in config["crater"]["sweeps"]]
+
+
+def merged_datasets():
+    return [
+        f"{OUT}/scattering/scattering.nc",
+        f"{OUT}/gas/gas.nc",
+        f"{OUT}/mixture/mixture.nc",
+        f"{OUT}/energy_decay/energy_decay.nc",
+    ] + [f"{OUT}/crater/{SWEEP_FILES[s]}_sweep.nc" for s in crater_sweeps()]
+
+
+FIGURE_NAMES = [
+    "fig1_scattering",
+    "fig2_gas_speeds",
+    "fig3_mixture_speeds",
+    "fig4_energy_decay",
+    "fig5_crater_bed",
+    "fig6_crater_size",
+]
+
+
+def figure_files():
+    return [f for name in FIGURE_NAMES for f in figure(name)] + [f"{FIGURES}/crater_impact.gif"]
+
+
+def reports_enabled():
+    """config ``reports``: true/false, or a mapping of the reports' own settings (with an
+    optional ``enabled``, default true)."""
+    rep = config.get("reports", True)
+    return rep.get("enabled", True) if isinstance(rep, dict) else bool(rep)
+
+
+def report_targets():
+    """What rule ``reports`` asks for, if some rule file defines it and the config enables it."""
+    if reports_enabled() and any(r.name == "reports" for r in workflow.rules):
+        return list(rules.reports.input)
+    return []
+
+
+def all_targets():
+    return merged_datasets() + figure_files() + report_targets()

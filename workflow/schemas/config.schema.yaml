@@ -1,0 +1,198 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: configuration of the hard-disk workflow (config/config.yaml, config/quick.yaml)
+description: >
+  The seed paper's five experiments.  Every object refuses keys it does not know
+  (additionalProperties false), so a misspelt key stops the workflow with a message instead
+  of being ignored.  The `params` objects are passed to the scenes as --set key=value; the
+  scenes check them once more (python -m engine scene NAME --params lists them).
+type: object
+additionalProperties: false
+required: [outdir, formats, scattering, gas, mixture, energy_decay, crater]
+
+$defs:
+  positive: {type: number, exclusiveMinimum: 0}
+  unit: {type: number, minimum: 0, maximum: 1}
+  open_unit: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+  seed: {type: integer, minimum: 0, description: base seed of the experiment}
+  members:
+    type: integer
+    minimum: 1
+    description: ensemble members (independent runs; error bars are over them)
+  n_disks: {type: integer, minimum: 2, description: number of disks}
+  gas_params:
+    type: object
+    additionalProperties: false
+    properties:
+      n: {$ref: "#/$defs/n_disks"}
+      radius: {$ref: "#/$defs/positive", description: disk radius r}
+      mass: {$ref: "#/$defs/positive", description: mass of the (light) disks}
+      v0: {$ref: "#/$defs/positive", description: initial speed of every disk}
+      mean_collisions: {$ref: "#/$defs/positive", description: collisions per disk at the end}
+  mixture_params:
+    type: object
+    additionalProperties: false
+    properties:
+      n: {$ref: "#/$defs/n_disks"}
+      radius: {$ref: "#/$defs/positive"}
+      mass: {$ref: "#/$defs/positive"}
+      v0: {$ref: "#/$defs/positive"}
+      mass_ratio: {type: number, minimum: 1, description: heavy / light mass}
+      fraction_heavy: {$ref: "#/$defs/open_unit"}
+      mean_collisions: {$ref: "#/$defs/positive"}
+  decay_params:
+    type: object
+    additionalProperties: false
+    properties:
+      n: {$ref: "#/$defs/n_disks"}
+      radius: {$ref: "#/$defs/positive"}
+      mass: {$ref: "#/$defs/positive"}
+      v0: {$ref: "#/$defs/positive"}
+      mass_ratio: {type: number, minimum: 1}
+      fraction_heavy: {$ref: "#/$defs/open_unit"}
+      xi_wall: {$ref: "#/$defs/unit", description: restitution of the walls (default xi)}
+      tc: {type: number, minimum: 0, description: TC model contact time where xi < 1}
+      t_end: {$ref: "#/$defs/positive", description: end time}
+      samples: {type: integer, minimum: 2, description: "sample times in [0, t_end]"}
+  crater_params:
+    type: object
+    additionalProperties: false
+    properties:
+      n: {type: integer, minimum: 1, description: number of bed disks}
+      v0: {$ref: "#/$defs/positive", description: projectile speed (downward)}
+      xi_wall: {$ref: "#/$defs/unit"}
+      tc: {type: number, minimum: 0, description: TC model contact time}
+      energy_fraction: {$ref: "#/$defs/open_unit", description: stop at this energy fraction}
+      max_events: {type: integer, minimum: 1}
+  sweep:
+    type: array
+    minItems: 1
+    uniqueItems: true
+
+properties:
+  outdir:
+    type: string
+    pattern: "^[A-Za-z0-9_.][A-Za-z0-9_./-]*$"
+    description: folder of every output (relative to the working directory)
+  formats:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {enum: [png, pdf, svg]}
+  reports:
+    description: >
+      include rule `reports` (reports.smk) in `all`: true or false, or the reports' own
+      settings (read by workflow/scripts/report_*.py), enabled unless `enabled: false`
+    default: true
+    oneOf:
+      - type: boolean
+      - type: object
+        additionalProperties: false
+        properties:
+          enabled: {type: boolean}
+          worktime:
+            type: object
+            additionalProperties: false
+            properties:
+              quick: {type: boolean, description: the report's small sizes}
+              seed: {type: integer, minimum: 0}
+              sizes: {type: object, description: overrides of engine.worktime.FULL}
+          stability:
+            type: object
+            additionalProperties: false
+            properties:
+              quick: {type: boolean, description: shrink the long stability cases}
+
+  scattering:
+    type: object
+    additionalProperties: false
+    required: [b_inside, b_beyond, params]
+    properties:
+      b_inside: {type: integer, minimum: 2, description: "b values evenly over [0, R12]"}
+      b_beyond:
+        type: array
+        items: {type: number, exclusiveMinimum: 1}
+        description: further b values, in units of R12 (beyond contact)
+      params:
+        type: object
+        additionalProperties: false
+        properties:
+          r1: {$ref: "#/$defs/positive", description: radius of the heavy disk}
+          m1: {$ref: "#/$defs/positive", description: mass of the heavy disk}
+          r2: {$ref: "#/$defs/positive", description: radius of the light disk}
+          m2: {$ref: "#/$defs/positive", description: mass of the light disk}
+          v: {$ref: "#/$defs/positive", description: speed of the light disk}
+          gap: {$ref: "#/$defs/positive", description: initial gap between the surfaces}
+
+  gas:
+    type: object
+    additionalProperties: false
+    required: [members, seed, params]
+    properties:
+      members: {$ref: "#/$defs/members"}
+      seed: {$ref: "#/$defs/seed"}
+      params: {$ref: "#/$defs/gas_params"}
+
+  mixture:
+    type: object
+    additionalProperties: false
+    required: [members, seed, params]
+    properties:
+      members: {$ref: "#/$defs/members"}
+      seed: {$ref: "#/$defs/seed"}
+      params: {$ref: "#/$defs/mixture_params"}
+
+  energy_decay:
+    type: object
+    additionalProperties: false
+    required: [xi, members, seed, params]
+    properties:
+      xi:
+        allOf: [{$ref: "#/$defs/sweep"}]
+        items: {$ref: "#/$defs/unit"}
+        description: restitution coefficients, one curve set each
+      members: {$ref: "#/$defs/members"}
+      seed: {$ref: "#/$defs/seed"}
+      params: {$ref: "#/$defs/decay_params"}
+
+  crater:
+    type: object
+    additionalProperties: false
+    required: [members, seed, point, sweeps, animation, params]
+    properties:
+      members: {$ref: "#/$defs/members"}
+      seed: {$ref: "#/$defs/seed"}
+      point:
+        type: object
+        additionalProperties: false
+        required: [mass_ratio, radius_ratio, xi]
+        description: the paper's point, around which each sweep varies one parameter
+        properties:
+          mass_ratio: {$ref: "#/$defs/positive"}
+          radius_ratio: {$ref: "#/$defs/positive"}
+          xi: {type: number, minimum: 0, exclusiveMaximum: 1}
+      sweeps:
+        type: object
+        additionalProperties: false
+        minProperties: 1
+        properties:
+          mass_ratio:
+            allOf: [{$ref: "#/$defs/sweep"}]
+            items: {$ref: "#/$defs/positive"}
+            description: projectile mass M / m
+          radius_ratio:
+            allOf: [{$ref: "#/$defs/sweep"}]
+            items: {$ref: "#/$defs/positive"}
+            description: projectile radius R / r
+          xi:
+            allOf: [{$ref: "#/$defs/sweep"}]
+            items: {type: number, minimum: 0, exclusiveMaximum: 1}
+            description: restitution (below 1, else the energy never falls)
+      animation:
+        type: object
+        additionalProperties: false
+        required: [member, snapshots]
+        properties:
+          member: {type: integer, minimum: 0}
+          snapshots: {type: integer, minimum: 2}
+          fps: {type: integer, minimum: 1, default: 20}
+      params: {$ref: "#/$defs/crater_params"}

@@ -1,0 +1,55 @@
+"""Figure 6: crater size (fraction of bed disks displaced by more than 0.1 r) against the
+projectile's mass M/m, radius R/r and the restitution ξ, each swept around the paper's point
+(M = 25 m, R = 5 r, ξ = 0.5); mean over members with the standard error as error bars, the
+members themselves as faint dots."""
+
+import numpy as np
+import xarray as xr
+
+import plotting as P
+
+snakemake = globals()["snakemake"]
+
+LABELS = {"mass_ratio": "projectile mass M / m", "radius_ratio": "projectile radius R / r",
+          "xi": "restitution coefficient ξ"}
+TITLES = {"mass_ratio": "scan across the mass", "radius_ratio": "scan across the radius",
+          "xi": "scan across the restitution"}
+
+with P.logged(snakemake):
+    P.setup()
+    import matplotlib.pyplot as plt
+
+    point = snakemake.params.point
+    sweeps = [k for k in ("mass_ratio", "radius_ratio", "xi") if hasattr(snakemake.input, k)]
+    fig, axes = plt.subplots(1, len(sweeps), figsize=(4.3 * len(sweeps), 4.0), squeeze=False)
+    n_bed = None
+    for ax, letter, sweep in zip(axes[0], "abc", sweeps):
+        ds = xr.load_dataset(getattr(snakemake.input, sweep))
+        s = ds.crater_size.transpose(sweep, "member").values
+        v = ds[sweep].values
+        mean = np.nanmean(s, axis=1)
+        err = P.sem(s, axis=1)
+        n_members = int(np.isfinite(s).sum(axis=1).min())
+        for k in range(s.shape[1]):
+            ax.plot(v, s[:, k], ".", color="0.6", ms=3, alpha=0.6,
+                    label="single runs" if k == 0 else None)
+        ax.errorbar(v, mean, yerr=err, fmt="o-", color="tab:blue", ms=4,
+                    label=f"mean ± s.e. over {n_members} beds")
+        at = np.isclose(v, float(point[sweep]))
+        ax.plot(v[at], mean[at], "*", color=P.COLORS["paper"], ms=13, zorder=5,
+                label="the paper's point (fig. 5)")
+        ax.set_xlabel(LABELS[sweep])
+        ax.set_ylabel("crater size (fraction of bed disks moved > 0.1 r)")
+        fixed = ", ".join(f"{LABELS[k].split()[-3] if k != 'xi' else 'ξ'} = {point[k]:g}"
+                          for k in ("mass_ratio", "radius_ratio", "xi") if k != sweep)
+        fixed = fixed.replace("mass =", "M/m =").replace("radius =", "R/r =")
+        ax.set_title(f"({letter}) {TITLES[sweep]} ({fixed})", fontsize=9)
+        ax.set_ylim(0, min(1.05, np.nanmax(s) * 1.15 + 0.02))
+        ax.legend(loc="lower right")
+        n_bed = int((ds.is_projectile.values.reshape(-1, ds.sizes["particle"])[0] == 0).sum())
+    fig.suptitle(f"Fig. 6: crater size against the projectile's parameters; bed of {n_bed} "
+                 f"disks at φ = 1/2, projectile speed v0 = {ds.attrs.get('v0', np.nan):g} "
+                 f"L/τ, run until {100 * float(ds.attrs.get('energy_fraction', 0.1)):g} % of "
+                 "the energy is left", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    P.save(fig, snakemake.output)
