@@ -25,12 +25,14 @@ _HERE = Path(__file__).resolve().parent
 def source_hash() -> str:
     """SHA-256 (first 12 hex digits) over the engine's kernel modules, in name order.
 
-    A kernel module is one that imports numba; the hash also covers this file.
+    A kernel module is one with a top-level numba import (a mere mention of numba in a
+    docstring does not count); the hash also covers this file.
     """
     h = hashlib.sha256()
     for p in sorted(_HERE.glob("*.py")):
         src = p.read_bytes()
-        if b"numba" in src or p.name == "__init__.py":
+        if (b"\nfrom numba import" in src or b"\nimport numba" in src
+                or p.name == "__init__.py"):
             h.update(p.name.encode())
             h.update(src)
     return h.hexdigest()[:12]
