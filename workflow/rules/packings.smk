@@ -20,17 +20,11 @@ from engine import configs as _packings
 _PACKING = "n{n}_phi{phi}_region{region}_{method}_seed{seed}{extra}"
 
 
-def _packing_minutes(wildcards, attempt=1):
-    # measured: 1e4 disks at phi 0.8 take seconds; leave room for slow nodes and retries
-    n = int(wildcards.n)
-    return attempt * (10 + n // 5000)
-
-
 rule packing:
     output:
-        "results/packings/" + _PACKING + ".nc",
+        f"results/packings/{_PACKING}.nc",
     log:
-        "results/logs/packings/" + _PACKING + ".log",
+        f"results/logs/packings/{_PACKING}.log",
     wildcard_constraints:
         n=r"[0-9]+",
         phi=r"[0-9.]+",
@@ -43,7 +37,10 @@ rule packing:
         # stop with a clear message before the scheduler would kill the job
         budget=lambda wildcards, resources: int(resources.runtime * 60 * 0.8),
     resources:
-        runtime=_packing_minutes,
+        # measured: 1e4 disks at phi 0.8 take seconds; room for slow nodes and retries
+        runtime=lambda wildcards, attempt: attempt * (10 + int(wildcards.n) // 5000),
         mem_mb=lambda wildcards: 1000 + int(wildcards.n) // 2000,
+    conda:
+        "../envs/hardisks.yaml"
     shell:
         "python -m engine pack {params.args} --time-budget {params.budget} > {log} 2>&1"
