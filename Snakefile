@@ -41,6 +41,21 @@ for _smk in sorted(Path(workflow.basedir, "workflow", "rules").glob("*.smk")):
         include: str(_smk)
 
 
+# merges and figures are short: on a cluster they run in the main Snakemake process
+localrules:
+    all,
+    merge_members,
+    merge_energy_decay,
+    merge_crater_sweep,
+    fig1_scattering,
+    fig2_gas_speeds,
+    fig3_mixture_speeds,
+    fig4_energy_decay,
+    fig5_crater_bed,
+    fig6_crater_size,
+    crater_gif,
+
+
 rule all:
     default_target: True
     input:

@@ -52,7 +52,7 @@ energy_decay:
 # bed (cached by rule packing under results/packings), so the sweeps compare like with like.
 # The projectile must fit between the bed and the lid: R < 0.25, i.e. R/r < 28 at n = 1000.
 crater:
-  members: 10
+  members: 8
   seed: 0
   point: {mass_ratio: 25, radius_ratio: 5, xi: 0.5}
   sweeps:

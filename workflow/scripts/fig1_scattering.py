@@ -27,12 +27,12 @@ with P.logged(snakemake):
             label=r"exact: $b = R_{12}\cos(\theta/2)$")
     ax.plot(b, theta, "o", ms=4, mfc="none", color="tab:blue", label="simulation")
     ax.axvline(R12, color="0.5", lw=0.8, ls="--")
-    ax.text(R12, 0.93 * np.pi, r"  $b = R_{12}$", color="0.4", va="top", fontsize=8.5)
+    ax.text(R12, 0.55 * np.pi, r"  $b = R_{12}$", color="0.4", va="top", fontsize=8.5)
     ax.set_ylabel(r"scattering angle $\theta$ [rad]")
     ax.set_yticks([0, np.pi / 4, np.pi / 2, 3 * np.pi / 4, np.pi],
                   ["0", r"$\pi/4$", r"$\pi/2$", r"$3\pi/4$", r"$\pi$"])
     ax.set_ylim(-0.1, np.pi + 0.15)
-    ax.legend(loc="upper right")
+    ax.legend(loc="lower left")
     ax.set_title(f"Fig. 1: light disk (r$_2$ = {ds.attrs['r2']:g} L, m$_2$ = {m2:g}, v = "
                  f"{ds.attrs['v']:g} L/τ) off a disk at rest\n(r$_1$ = {ds.attrs['r1']:g} L, "
                  f"m$_1$ = {m1:.0e}), ξ = 1, R$_{{12}}$ = r$_1$ + r$_2$ = {R12:g} L")

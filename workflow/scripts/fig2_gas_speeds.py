@@ -56,7 +56,8 @@ with P.logged(snakemake):
     speeds = ds.speed.values.reshape(-1)
     speeds = speeds[np.isfinite(speeds)]
     D = A.ks_distance(speeds, m, kT)
-    ax.text(0.97, 0.6, f"kT = ⟨E⟩ per disk = {kT:.4g}\nKS distance to 2D law: {D:.3f}\n"
+    P.headroom(ax)
+    ax.text(0.97, 0.75, f"kT = ⟨E⟩ per disk = {kT:.4g}\nKS distance to 2D law: {D:.3f}\n"
             f"(sampling floor ≈ 0.87/√{speeds.size} = {0.87 / np.sqrt(speeds.size):.3f})",
             transform=ax.transAxes, ha="right", va="top", fontsize=8.5)
     for a in axes:

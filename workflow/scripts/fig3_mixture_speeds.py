@@ -44,9 +44,10 @@ with P.logged(snakemake):
                 title += f", {K:g} collisions/disk"
                 ax.plot(vv, A.mb_speed_pdf(vv, m, kT), "k-",
                         label=f"2D Maxwell–Boltzmann, m = {m:g}, kT = {kT:.4g}")
+                P.headroom(ax, 1.7)
                 mv = ds.mean_speed.isel(species=s).values
                 me = ds.mean_energy.isel(species=s).values
-                ax.text(0.97, 0.62,
+                ax.text(0.97, 0.74,
                         f"⟨v⟩ = {mv.mean():.3f} ± {P.sem(mv):.3f}  (theory "
                         f"{float(A.mb_mean_speed(m, kT)):.3f}, seed {PAPER[name]['v']})\n"
                         f"⟨E⟩ = {me.mean():.3f} ± {P.sem(me):.3f}  (theory {kT:.3f}, "

@@ -92,6 +92,12 @@ def bar_histogram(ax, bins, mean, err, color, label):
     ax.errorbar(centres, mean, yerr=err, fmt="none", ecolor=color, elinewidth=0.8)
 
 
+def headroom(ax, factor=1.55):
+    """Room above the data for the legend and notes."""
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(0, hi * factor)
+
+
 def draw_disks(ax, x, y, radius, colors, **kw):
     """Disks to scale: an EllipseCollection sized in data units (the axes must be equal)."""
     d = 2.0 * np.asarray(radius)
