@@ -1,10 +1,10 @@
 """The Snakemake pipeline, end to end, on the quick config in a temporary copy of the project.
 
 One run of ``snakemake --cores 2 --configfile config/quick.yaml`` (module fixture), then:
-every merged dataset and figure exists and reopens; a second run has nothing to do; a deleted
-sweep point is remade by exactly one job; a changed sweep value reruns only its point and
-what is downstream; a config that breaks the schema is refused with a message; the linter
-passes.  The engine is imported from the installed package and its numba cache is the
+every merged dataset and figure exists and reopens; a second run has nothing to do; a changed
+sweep value reruns only its point and what is downstream; a config that breaks the schema is
+refused with a message; the linter passes; a deleted sweep point is remade by exactly one job
+(last: it leaves the merged files out of date).  The engine is imported from the installed package and its numba cache is the
 project's (engine sets NUMBA_CACHE_DIR next to the package), so compilation is shared.
 """
 
@@ -103,23 +103,6 @@ def test_second_run_has_nothing_to_do(project):
     assert job_counts(snakemake(project, "-n")) == {}
 
 
-def test_deleted_sweep_point_reruns_one_job(project):
-    members = sorted(_outdir(project).glob("crater/mass_ratio~*/radius_ratio~*/xi~*/"
-                                           "member_*.nc"))
-    assert members
-    target = members[len(members) // 2]
-    target.unlink()
-    rel = str(target.relative_to(project))
-    assert job_counts(snakemake(project, "-n", rel)) == {"crater_member": 1}
-    snakemake(project, "--cores", "2", rel)
-    assert target.exists()
-    # the merged sweeps and figures now are older than the remade member: that is all
-    downstream = job_counts(snakemake(project, "-n"))
-    assert "crater_member" not in downstream and downstream
-    snakemake(project, "--cores", "2")
-    assert job_counts(snakemake(project, "-n")) == {}
-
-
 def test_changed_sweep_value_reruns_only_its_point(project, tmp_path):
     cfg = yaml.safe_load((project / "config" / "quick.yaml").read_text())
     masses = list(cfg["crater"]["sweeps"]["mass_ratio"])
@@ -151,3 +134,23 @@ def test_bad_config_is_refused(project, tmp_path, bad, words):
 def test_lint(project):
     p = snakemake(project, "--lint", check=False)
     assert p.returncode == 0, p.stdout + p.stderr
+
+
+def test_deleted_sweep_point_reruns_one_job(project):
+    members = sorted(_outdir(project).glob("crater/mass_ratio~*/radius_ratio~*/xi~*/"
+                                           "member_*.nc"))
+    assert len(members) > 2
+    target = members[len(members) // 2]
+    rel = str(target.relative_to(project))
+    # forcing an up-to-date point reruns its job only
+    assert job_counts(snakemake(project, "-n", "--force", rel)) == {"crater_member": 1}
+    target.unlink()
+    assert job_counts(snakemake(project, "-n", rel)) == {"crater_member": 1}
+    snakemake(project, "--cores", "2", rel)
+    assert target.exists()
+    # the merged sweeps and the figures are older than the remade member now: only they
+    # are left to do (this test comes last: it leaves the project out of date)
+    downstream = job_counts(snakemake(project, "-n"))
+    assert downstream and "crater_member" not in downstream
+    assert set(downstream) <= {"all", "merge_crater_sweep", "fig5_crater_bed",
+                               "fig6_crater_size"}
