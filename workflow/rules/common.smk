@@ -26,7 +26,7 @@ OUT = config["outdir"].rstrip("/")
 FIGURES = f"{OUT}/figures"
 LOGS = f"{OUT}/logs"
 SCRIPTS = Path(workflow.basedir, "workflow", "scripts")
-#: the figure scripts' shared modname: an input of every figure rule, so an edit redraws them
+#: the figure scripts' shared module: an input of every figure rule, so an edit redraws them
 PLOTTING = str(SCRIPTS / "plotting.py")
 
 
@@ -145,11 +145,11 @@ def experiment_sets(experiment, member, **values):
 def impact_parameters():
     """b: ``b_inside`` values evenly over [0, R12] (ends included), then ``b_beyond`` x R12."""
     c = config["scattering"]
-    p = c["params"]
-    R12 = p.get("r1", 0.1) + p.get("r2", 0.001)
+    p = _scenes.resolve("scattering", c["params"])  # the scene's defaults where unset
+    R12 = p["r1"] + p["r2"]
     k = c["b_inside"]
-    inside = [R12 * i / (k - 1) for i in range(k)]
-    return inside + [R12 * q for q in c["b_beyond"]]
+    b = [R12 * i / (k - 1) for i in range(k)] + [R12 * q for q in c["b_beyond"]]
+    return [float(f"{x:.12g}") for x in b]  # 0.002525, not 0.0025250000000000003
 
 
 # ------------------------------------------------------------------------- the crater sweeps
@@ -180,7 +180,8 @@ def crater_bed_of(member):
     """Cached bed of crater member ``member``, made by packings.smk.  Every sweep point of a
     member falls into the same bed."""
     c = config["crater"]
-    return str(_scenes.crater_bed_file(c["params"].get("n", 1000), c["seed"], int(member)))
+    n = _scenes.resolve("crater", c["params"])["n"]
+    return str(_scenes.crater_bed_file(n, c["seed"], int(member)))
 
 
 def crater_bed(wildcards):

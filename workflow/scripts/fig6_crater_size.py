@@ -12,6 +12,7 @@ snakemake = globals()["snakemake"]
 
 LABELS = {"mass_ratio": "projectile mass M / m", "radius_ratio": "projectile radius R / r",
           "xi": "restitution coefficient ξ"}
+SYMBOLS = {"mass_ratio": "M/m", "radius_ratio": "R/r", "xi": "ξ"}
 TITLES = {"mass_ratio": "scan across the mass", "radius_ratio": "scan across the radius",
           "xi": "scan across the restitution"}
 
@@ -20,7 +21,7 @@ with P.logged(snakemake):
     import matplotlib.pyplot as plt
 
     point = snakemake.params.point
-    sweeps = [k for k in ("mass_ratio", "radius_ratio", "xi") if hasattr(snakemake.input, k)]
+    sweeps = [k for k in SYMBOLS if hasattr(snakemake.input, k)]
     fig, axes = plt.subplots(1, len(sweeps), figsize=(4.3 * len(sweeps), 4.0), squeeze=False)
     n_bed = None
     for ax, letter, sweep in zip(axes[0], "abc", sweeps):
@@ -40,9 +41,7 @@ with P.logged(snakemake):
                 label="the paper's point (fig. 5)")
         ax.set_xlabel(LABELS[sweep])
         ax.set_ylabel("crater size (fraction of bed disks moved > 0.1 r)")
-        fixed = ", ".join(f"{LABELS[k].split()[-3] if k != 'xi' else 'ξ'} = {point[k]:g}"
-                          for k in ("mass_ratio", "radius_ratio", "xi") if k != sweep)
-        fixed = fixed.replace("mass =", "M/m =").replace("radius =", "R/r =")
+        fixed = ", ".join(f"{SYMBOLS[k]} = {point[k]:g}" for k in SYMBOLS if k != sweep)
         ax.set_title(f"({letter}) {TITLES[sweep]} ({fixed})", fontsize=9)
         ax.set_ylim(0, min(1.05, np.nanmax(s) * 1.15 + 0.02))
         ax.legend(loc="lower right")
