@@ -21,6 +21,9 @@ _PACKING = "n{n}_phi{phi}_region{region}_{method}_seed{seed}{extra}"
 
 
 rule packing:
+    input:
+        # numba compiles once per workflow, in rule warm_numba, not in every packing job
+        flag=rules.warm_numba.output,
     output:
         f"results/packings/{_PACKING}.nc",
     log:
