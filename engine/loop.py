@@ -44,7 +44,7 @@ from numba import njit
 from .collide import pair_rule, restitution, wall_rule
 from .eventqueue import heap_build, heap_update
 from .grid import cell_of, list_insert, list_remove
-from .predict import INF, cross_time_1d, pair_time_within, wall_time_1d
+from .predict import INF, cross_time_1d, pair_time, wall_time_1d
 
 X, Y, VX, VY, TREF, R, M, TLAST = range(8)
 PT, WT, CT = range(3)
@@ -78,7 +78,7 @@ def _pair_at(i, j, t, sx, sy, best, D, K):
     dtj = t - D[j, TREF]
     dx = D[j, X] + D[j, VX] * dtj + sx - D[i, X]
     dy = D[j, Y] + D[j, VY] * dtj + sy - D[i, Y]
-    dt = pair_time_within(dx, dy, D[j, VX] - D[i, VX], D[j, VY] - D[i, VY],
+    dt = pair_time(dx, dy, D[j, VX] - D[i, VX], D[j, VY] - D[i, VY],
                           D[i, R] + D[j, R], best - t)
     if dt == 0.0 and K[i, LASTP] == j and K[j, LASTP] == i:
         return INF

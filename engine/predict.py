@@ -25,26 +25,10 @@ INF = math.inf
 
 
 @njit(cache=True, inline="always")
-def pair_time(dx, dy, dvx, dvy, sigma):
-    """Delay until |Δx + Δv t| = σ, or inf (stable form, see module docstring)."""
-    b = dx * dvx + dy * dvy
-    if b >= 0.0:
-        return INF
-    c = dx * dx + dy * dy - sigma * sigma
-    if c <= 0.0:
-        return 0.0
-    a = dvx * dvx + dvy * dvy
-    d = b * b - a * c
-    if d <= 0.0:
-        return INF
-    return c / (-b + math.sqrt(d))
+def pair_time(dx, dy, dvx, dvy, sigma, horizon):
+    """Delay until |Δx + Δv t| = σ when it is below ``horizon`` (pass inf for any), else inf.
 
-
-@njit(cache=True, inline="always")
-def pair_time_within(dx, dy, dvx, dvy, sigma, horizon):
-    """:func:`pair_time` when it is below ``horizon``, else inf.
-
-    The root satisfies t = c/(−b + √d) ≥ c/(−2b) because √d ≤ −b when c > 0, so a pair with
+    Stable form, see the module docstring.  The root satisfies t = c/(−b + √d) ≥ c/(−2b) because √d ≤ −b when c > 0, so a pair with
     c ≥ −2b·horizon cannot beat the best event found so far and the square root and the
     division are skipped.  Most candidates in a neighbourhood scan end here.
     """
