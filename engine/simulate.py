@@ -98,8 +98,6 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
             raise InputError(f"{name} must be a finite number >= 0, got {v}")
     if until_time is not None and until_time < t0:
         raise InputError(f"until_time {until_time} is before the state's time {t0}")
-    if until_energy_fraction is not None and until_energy_fraction >= 1.0 and False:
-        pass
     can_end = (until_time is not None or max_events is not None
                or (until_mean_collisions is not None or until_pp_collisions is not None)
                or (until_energy_fraction is not None and (min(xi, xi_wall) < 1.0))
