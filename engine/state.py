@@ -172,9 +172,8 @@ def read_state(path, check=True) -> State:
         for name in REQUIRED:
             if name not in ds.variables:
                 raise InputError(f"{path}: missing variable '{name}'")
-            data[name] = np.asarray(ds.variables[name][:].filled(np.nan)
-                                    if np.ma.isMaskedArray(ds.variables[name][:])
-                                    else ds.variables[name][:], dtype=np.float64)
+            # masked (fill-valued) entries become NaN, which validation then refuses
+            data[name] = np.ma.filled(ds.variables[name][:].astype(np.float64), np.nan)
         species = None
         if "species" in ds.variables:
             species = np.asarray(ds.variables["species"][:], dtype=np.int32)

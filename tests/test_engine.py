@@ -131,13 +131,14 @@ def test_no_overlap_in_dense_run():
 
 
 def test_inelastic_energy_bookkeeping():
-    """Energy lost equals the sum of ½(1−ξ²)μ v_n² — checked through the stop rule."""
+    """The loop adds up ΔE = −½(1−ξ²)μ v_n² per collision to decide the stop; the energy
+    recomputed from the final velocities must sit just below the target, within what one
+    collision can take (≲ 1e-3 E for 500 disks)."""
     st = lattice_state(500, 0.3, 7)
     res = run(st, xi=0.9, until_energy_fraction=0.5, max_events=10_000_000)
     assert res.stop_reason == "energy_fraction"
-    # the stop rule tracks energy incrementally; the final state recomputes it from velocities
-    assert res.energy_final <= 0.5 * res.energy_initial * (1 + 1e-9)
-    assert res.energy_final > 0.4 * res.energy_initial
+    target = 0.5 * res.energy_initial
+    assert target * (1 - 1e-3) < res.energy_final <= target * (1 + 1e-12)
 
 
 # --------------------------------------------------------------------------- time control
