@@ -146,8 +146,13 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
     L.setup(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, np.empty(D.shape[0]))
     arrays = (par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst)
 
-    origin = t0  # absolute time of the loop's time zero
-    t_end = math.inf if until_time is None else float(until_time)
+    # Every time the loop sees is relative: its clock starts at 0 and each rebase moves the
+    # origin to the time reached, by the loop's own (small) time.  The state's absolute time t0
+    # is added only to what is reported; no arithmetic happens at the scale of t0 (a float64 at
+    # 1e15 holds ±0.125).
+    elapsed = 0.0  # time from t0 to the loop's current origin
+    t_end = math.inf if until_time is None else float(until_time) - t0
+    rel_samples = sample_times - t0
     target_pairs = np.iinfo(np.int64).max
     if until_mean_collisions is not None:
         target_pairs = int(math.ceil(float(until_mean_collisions) * n / 2.0 - 1e-9))
@@ -167,51 +172,51 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
                     wall_collisions=int(ctr[L.C_WALLS]),
                     mean_collisions=2.0 * ctr[L.C_PAIRS] / n, energy=float(fst[1]))
 
-    def rebase(t_abs):
-        nonlocal origin
-        tl = t_abs - origin
+    def rebase(tl):
+        """Bring every disk to the loop's time tl and make tl the new origin."""
+        nonlocal elapsed
         L.sync(tl, D)
         L.shift(tl, D, EV, hk)
-        origin = t_abs
+        elapsed += tl
 
     if target_pairs <= 0:
         reason = "mean_collisions"
     if e_target >= energy0 and until_energy_fraction is not None:
         reason = "energy_fraction"
     while reason is None:
-        next_sample = sample_times[k_sample] if k_sample < sample_times.size else math.inf
-        t_stop_abs = min(t_end, next_sample)
+        next_sample = rel_samples[k_sample] if k_sample < rel_samples.size else math.inf
+        t_stop = min(t_end, next_sample)
         remaining = ev_budget - ctr[L.C_EVENTS]
         if remaining <= 0:
             reason = "max_events"
             break
         chunk = int(min(CHUNK, remaining))
-        code = L.advance(*arrays, t_stop_abs - origin, chunk, target_pairs, e_target)
+        code = L.advance(*arrays, t_stop - elapsed, chunk, target_pairs, e_target)
         if code == L.R_TIME:
-            rebase(t_stop_abs)
-            if t_stop_abs == next_sample:
-                while k_sample < sample_times.size and sample_times[k_sample] <= t_stop_abs:
+            rebase(t_stop - elapsed)
+            if t_stop == next_sample:
+                while k_sample < rel_samples.size and rel_samples[k_sample] <= t_stop:
                     if on_sample is not None:
-                        on_sample(t_stop_abs, _snapshot(state, D, origin),
-                                  counters())
+                        ts = float(sample_times[k_sample])
+                        on_sample(ts, _snapshot(state, D, ts), counters())
                     k_sample += 1
-            if t_stop_abs >= t_end:
+            if t_stop >= t_end:
                 reason = "time"
             continue
         # the loop stopped at an event: move the origin there to keep clocks small
-        rebase(origin + fst[0])
+        rebase(fst[0])
         fst[0] = 0.0
         if code == L.R_CHUNK:
             if ctr[L.C_EVENTS] >= ev_budget:
                 reason = "max_events"
             elif show and _time.perf_counter() - last_report > 1.0:
                 last_report = _time.perf_counter()
-                sys.stderr.write(f"\r  t = {origin:.6g}  events = {ctr[L.C_EVENTS]:.3e}  "
+                sys.stderr.write(f"\r  t = {t0 + elapsed:.6g}  events = {ctr[L.C_EVENTS]:.3e}  "
                                  f"collisions/disk = {2.0 * ctr[L.C_PAIRS] / n:.4g}  "
                                  f"E/E0 = {fst[1] / energy0 if energy0 else 0:.4g}   ")
                 sys.stderr.flush()
             continue
-        if code == L.R_NOEVENTS and (t_end < math.inf or k_sample < sample_times.size):
+        if code == L.R_NOEVENTS and (t_end < math.inf or k_sample < rel_samples.size):
             # nothing more will happen: later states are this one moved on, and the loop
             # reaches the remaining sample times and until_time through R_TIME
             continue
@@ -219,7 +224,8 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
     wall_seconds = _time.perf_counter() - tw
     if show:
         sys.stderr.write("\n")
-    final = _snapshot(state, D, origin)
+    # a run that stopped at until_time is exactly there; otherwise t0 plus the time elapsed
+    final = _snapshot(state, D, float(until_time) if reason == "time" else t0 + elapsed)
     return RunResult(final, K[:, L.COLL].astype(np.int64), int(ctr[L.C_EVENTS]), int(ctr[L.C_PAIRS]),
                      int(ctr[L.C_WALLS]), int(ctr[L.C_CROSS]), int(ctr[L.C_STALE]), energy0,
                      final.kinetic_energy(), wall_seconds, compile_seconds, reason,
