@@ -21,7 +21,10 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     from . import cli_run
+    from . import __version__
+
     p = _Parser(prog="python -m engine", description="Event-driven hard-disk simulator")
+    p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     cli_run.register(sub)
     for modname in ("configs", "scenes"):
@@ -42,6 +45,7 @@ def main(argv=None) -> int:
     except InputError as exc:
         sys.stderr.write(f"error: {exc}\n")
         return 2
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
+        # SIGINT, or SIGTERM/SIGHUP during a write (engine.io.Interrupted): no partial file
         sys.stderr.write("interrupted: no output written\n")
-        return 130
+        return 128 + getattr(exc, "signum", 2)

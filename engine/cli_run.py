@@ -13,17 +13,23 @@ version.  It is written atomically: an interrupted run leaves no file.
 
 from __future__ import annotations
 
+import argparse
 import math
-
-from .errors import InputError
 
 
 def _float(text):
     try:
-        v = float(text)
+        return float(text)
     except ValueError:
-        raise InputError(f"not a number: {text!r}") from None
-    return v
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+
+
+def _count(text):
+    """A whole number of events: 1000, 1e6 (but not 1.5, -1 or nan)."""
+    v = _float(text)
+    if not (math.isfinite(v) and v >= 0 and v == int(v)):
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 0, got {text!r}")
+    return int(v)
 
 
 def register(sub):
@@ -38,7 +44,7 @@ def register(sub):
     p.add_argument("--until-time", type=_float, default=None)
     p.add_argument("--until-mean-collisions", type=_float, default=None)
     p.add_argument("--until-energy-fraction", type=_float, default=None)
-    p.add_argument("--max-events", type=_float, default=None)
+    p.add_argument("--max-events", type=_count, default=None)
     p.add_argument("--cell-factor", type=_float, default=None, help="cell width / spacing")
     p.add_argument("--progress", action="store_true", default=None,
                    help="progress on stderr (default: when stderr is a terminal)")
@@ -48,23 +54,21 @@ def register(sub):
 def main(args) -> int:
     from . import __version__, source_hash
     from .simulate import run
+    from .io import check_writable
     from .state import read_state, write_state
 
+    check_writable(args.out)  # before any simulation: a bad --out costs nothing
     st = read_state(args.init, check=False)
     if args.periodic:
         st = st.replace(boundary="periodic")
-    max_events = None
-    if args.max_events is not None:
-        if not (math.isfinite(args.max_events) and args.max_events >= 0):
-            raise InputError(f"--max-events must be a count >= 0, got {args.max_events}")
-        max_events = int(args.max_events)
+    max_events = args.max_events
     res = run(st, xi=args.xi, xi_wall=args.xi_wall, tc=args.tc, until_time=args.until_time,
               until_mean_collisions=args.until_mean_collisions,
               until_energy_fraction=args.until_energy_fraction, max_events=max_events,
               cell_factor=args.cell_factor, progress=args.progress)
     attrs = res.attrs()
     attrs.update(xi=args.xi, xi_wall=args.xi if args.xi_wall is None else args.xi_wall,
-                 tc=args.tc, engine_version=__version__, engine_source=source_hash(),
+                 tc=args.tc, engine_version=__version__, engine_source_hash=source_hash(),
                  init_file=str(args.init), time_initial=st.time)
     write_state(args.out, res.state, extra_vars={"collisions": res.collisions}, attrs=attrs)
     return 0

@@ -18,7 +18,7 @@ import numpy as np
 from . import loop as L
 from .errors import InputError
 from .eventqueue import heap_arrays
-from .grid import plan_grid
+from .cells import plan_grid
 from .state import State, validate
 
 CHUNK = 2_000_000
@@ -96,16 +96,20 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
                         "until_energy_fraction", "max_events"), stops):
         if v is not None and not (math.isfinite(float(v)) and float(v) >= 0):
             raise InputError(f"{name} must be a finite number >= 0, got {v}")
+    for name, v in (("until_pp_collisions", until_pp_collisions), ("max_events", max_events)):
+        if v is not None and float(v) != int(v):
+            raise InputError(f"{name} must be a whole number, got {v}")
     if until_time is not None and until_time < t0:
         raise InputError(f"until_time {until_time} is before the state's time {t0}")
     can_end = (until_time is not None or max_events is not None
                or (until_mean_collisions is not None or until_pp_collisions is not None)
-               or (until_energy_fraction is not None and (min(xi, xi_wall) < 1.0))
+               or (until_energy_fraction is not None and until_energy_fraction > 0
+                   and min(xi, xi_wall) < 1.0)
                or state.boundary == "open")
     if not can_end:
         raise InputError("no stop condition that can end the run: give until_time, "
-                         "until_mean_collisions, max_events, or until_energy_fraction with "
-                         "xi < 1")
+                         "until_mean_collisions, max_events, or until_energy_fraction > 0 "
+                         "with xi < 1 (an inelastic gas never loses all its energy)")
     if sample_times is None:
         sample_times = np.empty(0)
     sample_times = np.sort(np.asarray(sample_times, dtype=np.float64))

@@ -24,14 +24,10 @@ import numpy as np
 
 from .errors import InputError
 from .io import atomic_path
+from .tolerances import OVERLAP_TOL, SPEED_MAX, SPEED_MIN, WALL_TOL
 
 BOUNDARIES = ("walls", "periodic", "open")
 REQUIRED = ("x", "y", "vx", "vy", "radius", "mass")
-
-#: Relative overlap (in units of σ = r_i + r_j) that validation still accepts as contact.
-#: Round-off in a prediction leaves touching pairs about 1e-16 σ apart; a state file that was
-#: written from a run must be readable again.
-OVERLAP_TOL = 1e-10
 
 
 @dataclasses.dataclass(frozen=True)
@@ -90,7 +86,14 @@ def make_state(x, y, vx, vy, radius, mass, species=None, box_width=1.0, box_heig
     if species is not None:
         sp = np.asarray(species)
         if sp.ndim == 0:
-            sp = np.full(n, int(sp))
+            sp = np.full(n, sp)
+        if not np.issubdtype(sp.dtype, np.integer):
+            f = np.asarray(sp, dtype=np.float64).reshape(-1)
+            bad = ~np.isfinite(f) | (f != np.round(f)) | (np.abs(f) > 2**31 - 1)
+            if bad.any():
+                i = int(np.flatnonzero(bad)[0])
+                raise InputError(f"variable 'species' is {f[i]} at disk {i}: every value "
+                                 f"must be a whole number")
         sp = np.ascontiguousarray(sp, dtype=np.int32).reshape(-1)
         if sp.shape[0] != n:
             raise InputError(f"variable 'species' has {sp.shape[0]} entries, 'x' has {n}")
@@ -125,8 +128,18 @@ def validate(st: State) -> None:
         if (a <= 0).any():
             i = int(np.flatnonzero(a <= 0)[0])
             raise InputError(f"{name} of disk {i} is {a[i]}: it must be positive")
+    # |v| from the larger component, so that the check itself cannot overflow
+    big = np.maximum(np.abs(st.vx), np.abs(st.vy))
+    bad = (big > SPEED_MAX) | ((big > 0) & (big < SPEED_MIN))
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise InputError(f"speed of disk {i} is {big[i]:.3g}: nonzero speeds must lie in "
+                         f"[{SPEED_MIN:g}, {SPEED_MAX:g}] (their squares would over- or "
+                         f"underflow)")
+    if not math.isfinite(st.kinetic_energy()):
+        raise InputError("the kinetic energy overflows: scale the masses or speeds down")
     W, H = st.box_width, st.box_height
-    tol = 1e-12 * max(W, H)
+    tol = WALL_TOL * max(W, H)
     if st.boundary == "walls":
         out = ((st.x - st.radius < -tol) | (st.x + st.radius > W + tol)
                | (st.y - st.radius < -tol) | (st.y + st.radius > H + tol))
@@ -143,7 +156,7 @@ def validate(st: State) -> None:
         if 2.0 * st.radius.max() * 2.0 > min(W, H):
             raise InputError("periodic box too small: it must be wider than twice the largest "
                              "contact distance")
-    from .grid import first_overlap  # local: grid imports numba, state I/O should not need it
+    from .cells import first_overlap  # local: cells imports numba, state I/O should not need it
 
     i, j, gap = first_overlap(st.x, st.y, st.radius, W, H, st.boundary == "periodic",
                               OVERLAP_TOL)
@@ -176,23 +189,37 @@ def read_state(path, check=True) -> State:
             data[name] = np.ma.filled(ds.variables[name][:].astype(np.float64), np.nan)
         species = None
         if "species" in ds.variables:
-            species = np.asarray(ds.variables["species"][:], dtype=np.int32)
+            # as float (fill values NaN), so that make_state refuses what is not a whole number
+            species = np.ma.filled(ds.variables["species"][:].astype(np.float64), np.nan)
         attrs = {k: ds.getncattr(k) for k in ds.ncattrs()}
-    periodic = int(attrs.get("periodic", 0))
+    periodic = _attr_number(path, attrs, "periodic", 0)
+    if periodic not in (0, 1):
+        raise InputError(f"{path}: attribute periodic must be 0 or 1, got {periodic:g}")
     boundary = str(attrs.get("boundary", "periodic" if periodic else "walls"))
     if periodic and boundary != "periodic":
         raise InputError(f"{path}: attribute periodic=1 contradicts boundary={boundary!r}")
     return make_state(**data, species=species,
-                      box_width=float(attrs.get("box_width", 1.0)),
-                      box_height=float(attrs.get("box_height", 1.0)),
-                      time=float(attrs.get("time", 0.0)), boundary=boundary, check=check)
+                      box_width=_attr_number(path, attrs, "box_width", 1.0),
+                      box_height=_attr_number(path, attrs, "box_height", 1.0),
+                      time=_attr_number(path, attrs, "time", 0.0), boundary=boundary,
+                      check=check)
+
+
+def _attr_number(path, attrs, name, default) -> float:
+    """A numeric global attribute (a one-element array counts), or ``default`` if absent."""
+    if name not in attrs:
+        return float(default)
+    v = np.asarray(attrs[name])
+    if v.size != 1 or not (np.issubdtype(v.dtype, np.number) or v.dtype == np.bool_):
+        raise InputError(f"{path}: attribute {name} must be a number, got {attrs[name]!r}")
+    return float(v.reshape(-1)[0])
 
 
 def write_state(path, st: State, extra_vars: dict | None = None, attrs: dict | None = None):
     """Write ``st`` as a state file, atomically; ``extra_vars`` are per-disk arrays."""
     import netCDF4
 
-    with atomic_path(path, suffix=".nc") as tmp:
+    with atomic_path(path) as tmp:
         with netCDF4.Dataset(tmp, "w", format="NETCDF4") as ds:
             ds.createDimension("particle", st.n)
             units = {"x": "box length", "y": "box length", "vx": "box length / time unit",

@@ -1229,7 +1229,7 @@ def figure(ds, path):
                  fontsize=10)
     fig.tight_layout()
     from .io import atomic_path
-    with atomic_path(path, suffix=".png") as tmp:
+    with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
 
