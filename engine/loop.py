@@ -43,7 +43,7 @@ from numba import njit
 
 from .collide import pair_rule, restitution, wall_rule
 from .eventqueue import heap_build, heap_update
-from .grid import cell_of, list_insert, list_remove
+from .cells import cell_of, list_insert, list_remove
 from .predict import INF, cross_time_1d, pair_time, wall_time_1d
 
 X, Y, VX, VY, TREF, R, M, TLAST = range(8)
@@ -57,8 +57,40 @@ REASONS = {R_TIME: "time", R_CHUNK: "chunk", R_PAIRS: "mean_collisions",
            R_ENERGY: "energy_fraction", R_NOEVENTS: "no_events",
            R_COLLAPSE: "inelastic_collapse"}
 C_EVENTS, C_PAIRS, C_WALLS, C_CROSS, C_STALE = range(5)
-P_W, P_H, P_WX, P_WY, P_XI, P_XIW, P_TC, P_GAP, P_RSMAX = range(9)
-Q_BOUNDARY, Q_GRID, Q_NX, Q_NY, Q_BURST = range(5)
+
+#: The kernels' parameters, packed by name in one place (:func:`pack_params`): the float64
+#: array ``par`` and the int64 array ``ipar`` hold them in this order.
+PAR_NAMES = (
+    "box_width",  # P_W
+    "box_height",  # P_H
+    "cell_width",  # P_WX
+    "cell_height",  # P_WY
+    "xi",  # P_XI, pair restitution
+    "xi_wall",  # P_XIW
+    "tc",  # P_TC, TC model contact time (0: off)
+    "collapse_gap",  # P_GAP, absolute time (see engine.tolerances)
+    "small_radius_max",  # P_RSMAX, the largest radius in the cell lists
+)
+IPAR_NAMES = (
+    "boundary",  # Q_BOUNDARY: WALLS, PERIODIC or OPEN
+    "grid",  # Q_GRID: 1 with cell lists, 0 all pairs
+    "nx",  # Q_NX
+    "ny",  # Q_NY
+    "collapse_count",  # Q_BURST
+)
+P_W, P_H, P_WX, P_WY, P_XI, P_XIW, P_TC, P_GAP, P_RSMAX = range(len(PAR_NAMES))
+Q_BOUNDARY, Q_GRID, Q_NX, Q_NY, Q_BURST = range(len(IPAR_NAMES))
+
+
+def pack_params(**values):
+    """(par, ipar) for the kernels from every name of PAR_NAMES and IPAR_NAMES, no other."""
+    missing = set(PAR_NAMES + IPAR_NAMES) - set(values)
+    extra = set(values) - set(PAR_NAMES + IPAR_NAMES)
+    if missing or extra:
+        raise TypeError(f"pack_params: missing {sorted(missing)}, unknown {sorted(extra)}")
+    par = np.array([float(values[k]) for k in PAR_NAMES], np.float64)
+    ipar = np.array([int(values[k]) for k in IPAR_NAMES], np.int64)
+    return par, ipar
 
 
 def allocate(n, ncell):
@@ -243,6 +275,119 @@ def _burst(k, t, gap, nburst, D, K):
     return False
 
 
+@njit(cache=True, inline="always")
+def _move(k, t, D):
+    """Bring disk k to time t on its own clock."""
+    D[k, X] += D[k, VX] * (t - D[k, TREF])
+    D[k, Y] += D[k, VY] * (t - D[k, TREF])
+    D[k, TREF] = t
+
+
+@njit(cache=True, inline="always")
+def _pair_event(i, j, t, energy, e_target, par, ipar, D, K, ctr):
+    """Collide i with j at t (both moved there); return (energy, stop code or -1)."""
+    _move(j, t, D)
+    dx = D[j, X] - D[i, X]
+    dy = D[j, Y] - D[i, Y]
+    if ipar[Q_BOUNDARY] == PERIODIC:
+        dx -= par[P_W] * np.round(dx / par[P_W])
+        dy -= par[P_H] * np.round(dy / par[P_H])
+    e = restitution(t, D[i, TLAST], D[j, TLAST], par[P_XI], par[P_TC])
+    vxi, vyi, vxj, vyj, de = pair_rule(dx, dy, D[i, VX], D[i, VY], D[j, VX], D[j, VY],
+                                       D[i, M], D[j, M], e)
+    D[i, VX] = vxi
+    D[i, VY] = vyi
+    D[j, VX] = vxj
+    D[j, VY] = vyj
+    K[i, CNT] += 1
+    K[j, CNT] += 1
+    K[i, COLL] += 1
+    K[j, COLL] += 1
+    K[i, LASTP] = j
+    K[j, LASTP] = i
+    ctr[C_PAIRS] += 1
+    stop = -1
+    if e < 1.0:
+        energy += de
+        c1 = _burst(i, t, par[P_GAP], ipar[Q_BURST], D, K)
+        c2 = _burst(j, t, par[P_GAP], ipar[Q_BURST], D, K)
+        if c1 or c2:
+            stop = R_COLLAPSE
+        elif energy <= e_target:
+            stop = R_ENERGY
+    D[i, TLAST] = t
+    D[j, TLAST] = t
+    return energy, stop
+
+
+@njit(cache=True, inline="always")
+def _wall_event(i, t, energy, e_target, par, ipar, D, K, ctr):
+    """Disk i hits wall K[i, WK] at t; return (energy, stop code or -1)."""
+    w = K[i, WK]
+    e = par[P_XIW] if t - D[i, TLAST] >= par[P_TC] else 1.0
+    if w < 2:
+        vn, vt, de = wall_rule(D[i, VX], D[i, VY], D[i, M], e)
+        D[i, VX] = vn
+        D[i, VY] = vt
+    else:
+        vn, vt, de = wall_rule(D[i, VY], D[i, VX], D[i, M], e)
+        D[i, VY] = vn
+        D[i, VX] = vt
+    K[i, CNT] += 1
+    K[i, LASTP] = -1
+    ctr[C_WALLS] += 1
+    stop = -1
+    if e < 1.0:
+        energy += de
+        if _burst(i, t, par[P_GAP], ipar[Q_BURST], D, K):
+            stop = R_COLLAPSE
+        elif energy <= e_target:
+            stop = R_ENERGY
+    D[i, TLAST] = t
+    return energy, stop
+
+
+@njit(cache=True, inline="always")
+def _cross_event(i, par, ipar, head, D, K, LNK):
+    """Disk i enters the next cell in direction K[i, CD] (wrapping a periodic box); return
+    whether it needs a full prediction (a large disk, or a stored best pair gone stale)."""
+    nx = ipar[Q_NX]
+    ny = ipar[Q_NY]
+    cdir = K[i, CD]
+    c = K[i, CELL]
+    cx = c % nx
+    cy = c // nx
+    large_i = K[i, LARGE] != 0
+    if not large_i:
+        list_remove(head, LNK, c, i)
+    if cdir == 0:
+        cx -= 1
+        if cx < 0:
+            cx = nx - 1
+            D[i, X] += par[P_W]
+    elif cdir == 1:
+        cx += 1
+        if cx >= nx:
+            cx = 0
+            D[i, X] -= par[P_W]
+    elif cdir == 2:
+        cy -= 1
+        if cy < 0:
+            cy = ny - 1
+            D[i, Y] += par[P_H]
+    else:
+        cy += 1
+        if cy >= ny:
+            cy = 0
+            D[i, Y] -= par[P_H]
+    c = cx + nx * cy
+    K[i, CELL] = c
+    if not large_i:
+        list_insert(head, LNK, c, i)
+    p = K[i, PJ]
+    return large_i or (p >= 0 and K[p, CNT] != K[i, PC])
+
+
 @njit(cache=True, _nrt=False, error_model="numpy")
 def advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst,
             t_stop, max_events, target_pairs, e_target):
@@ -253,16 +398,6 @@ def advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst,
     ``fst[1]`` falls to ``e_target`` (R_ENERGY), when no event is left (R_NOEVENTS) or on
     inelastic collapse (R_COLLAPSE).  ``fst[0]`` is the time of the last event.
     """
-    xi = par[P_XI]
-    xiw = par[P_XIW]
-    tc = par[P_TC]
-    gap = par[P_GAP]
-    nburst = ipar[Q_BURST]
-    periodic = ipar[Q_BOUNDARY] == PERIODIC
-    W = par[P_W]
-    H = par[P_H]
-    nx = ipar[Q_NX]
-    ny = ipar[Q_NY]
     energy = fst[1]
     done = 0
     reason = R_CHUNK
@@ -277,11 +412,9 @@ def advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst,
         i = hd[0]
         done += 1
         fst[0] = t
-        D[i, X] += D[i, VX] * (t - D[i, TREF])
-        D[i, Y] += D[i, VY] * (t - D[i, TREF])
-        D[i, TREF] = t
-        j = -1              # second disk to predict again, if any
-        full = True         # full prediction, or only the cells a crossing brought in view
+        _move(i, t, D)
+        j = -1  # second disk to predict again, if any
+        full = True  # full prediction, or only the cells a crossing brought in view
         cdir = 0
         stop = -1
         if EV[i, PT] <= EV[i, WT] and EV[i, PT] <= EV[i, CT]:
@@ -290,96 +423,15 @@ def advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst,
                 ctr[C_STALE] += 1
                 j = -1
             else:
-                D[j, X] += D[j, VX] * (t - D[j, TREF])
-                D[j, Y] += D[j, VY] * (t - D[j, TREF])
-                D[j, TREF] = t
-                dx = D[j, X] - D[i, X]
-                dy = D[j, Y] - D[i, Y]
-                if periodic:
-                    dx -= W * np.round(dx / W)
-                    dy -= H * np.round(dy / H)
-                e = restitution(t, D[i, TLAST], D[j, TLAST], xi, tc)
-                vxi, vyi, vxj, vyj, de = pair_rule(dx, dy, D[i, VX], D[i, VY], D[j, VX],
-                                                   D[j, VY], D[i, M], D[j, M], e)
-                D[i, VX] = vxi
-                D[i, VY] = vyi
-                D[j, VX] = vxj
-                D[j, VY] = vyj
-                K[i, CNT] += 1
-                K[j, CNT] += 1
-                K[i, COLL] += 1
-                K[j, COLL] += 1
-                K[i, LASTP] = j
-                K[j, LASTP] = i
-                ctr[C_PAIRS] += 1
-                if e < 1.0:
-                    energy += de
-                    c1 = _burst(i, t, gap, nburst, D, K)
-                    c2 = _burst(j, t, gap, nburst, D, K)
-                    if c1 or c2:
-                        stop = R_COLLAPSE
-                    elif energy <= e_target:
-                        stop = R_ENERGY
-                D[i, TLAST] = t
-                D[j, TLAST] = t
+                energy, stop = _pair_event(i, j, t, energy, e_target, par, ipar, D, K, ctr)
                 if stop < 0 and ctr[C_PAIRS] >= target_pairs:
                     stop = R_PAIRS
         elif EV[i, WT] <= EV[i, CT]:
-            w = K[i, WK]
-            e = xiw if t - D[i, TLAST] >= tc else 1.0
-            if w < 2:
-                vn, vt, de = wall_rule(D[i, VX], D[i, VY], D[i, M], e)
-                D[i, VX] = vn
-                D[i, VY] = vt
-            else:
-                vn, vt, de = wall_rule(D[i, VY], D[i, VX], D[i, M], e)
-                D[i, VY] = vn
-                D[i, VX] = vt
-            K[i, CNT] += 1
-            K[i, LASTP] = -1
-            ctr[C_WALLS] += 1
-            if e < 1.0:
-                energy += de
-                if _burst(i, t, gap, nburst, D, K):
-                    stop = R_COLLAPSE
-                elif energy <= e_target:
-                    stop = R_ENERGY
-            D[i, TLAST] = t
+            energy, stop = _wall_event(i, t, energy, e_target, par, ipar, D, K, ctr)
         else:
             ctr[C_CROSS] += 1
             cdir = K[i, CD]
-            c = K[i, CELL]
-            cx = c % nx
-            cy = c // nx
-            large_i = K[i, LARGE] != 0
-            if not large_i:
-                list_remove(head, LNK, c, i)
-            if cdir == 0:
-                cx -= 1
-                if cx < 0:
-                    cx = nx - 1
-                    D[i, X] += W
-            elif cdir == 1:
-                cx += 1
-                if cx >= nx:
-                    cx = 0
-                    D[i, X] -= W
-            elif cdir == 2:
-                cy -= 1
-                if cy < 0:
-                    cy = ny - 1
-                    D[i, Y] += H
-            else:
-                cy += 1
-                if cy >= ny:
-                    cy = 0
-                    D[i, Y] -= H
-            c = cx + nx * cy
-            K[i, CELL] = c
-            if not large_i:
-                list_insert(head, LNK, c, i)
-            p = K[i, PJ]
-            full = large_i or (p >= 0 and K[p, CNT] != K[i, PC])
+            full = _cross_event(i, par, ipar, head, D, K, LNK)
         # predict the disks of this event again (one site, so the inlined body exists once)
         for q in range(2):
             k = i if q == 0 else j
@@ -399,9 +451,7 @@ def advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst,
 def sync(t, D):
     """Bring every disk to time t (same trajectories, so pending events stay valid)."""
     for i in range(D.shape[0]):
-        D[i, X] += D[i, VX] * (t - D[i, TREF])
-        D[i, Y] += D[i, VY] * (t - D[i, TREF])
-        D[i, TREF] = t
+        _move(i, t, D)
 
 
 @njit(cache=True)

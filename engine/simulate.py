@@ -20,16 +20,30 @@ from .errors import InputError
 from .eventqueue import heap_arrays
 from .cells import plan_grid
 from .state import State, validate
+from .tolerances import COLLAPSE_COUNT, COLLAPSE_GAP
 
+#: events per call of the jitted loop: between calls Python reports progress and moves the
+#: time origin
 CHUNK = 2_000_000
-#: consecutive inelastic collisions of one disk, each within COLLAPSE_GAP · t_scale of the
-#: previous, that count as inelastic collapse
-COLLAPSE_COUNT = 200
-COLLAPSE_GAP = 1e-9
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True, kw_only=True)
 class RunResult:
+    """What :func:`run` returns.
+
+    Attributes:
+        state: the final state (its ``time`` absolute, positions wrapped if periodic).
+        collisions: pair collisions of each disk in this run (int64, length N).
+        events: events processed (pair collisions, wall hits, cell crossings, stale events).
+        pp_collisions, wall_collisions, cell_crossings, stale_events: the events by kind.
+        energy_initial, energy_final: kinetic energy Σ ½ m v² at the start and the end.
+        wall_seconds: wall-clock seconds in the event loop (setup included, compilation not).
+        compile_seconds: seconds spent compiling or loading numba's cache in this call.
+        stop_reason: ``time``, ``mean_collisions``, ``energy_fraction``, ``max_events``,
+            ``no_events`` or ``inelastic_collapse``.
+        cells: (nx, ny, number of large disks), (0, 0, 0) without a grid.
+    """
+
     state: State
     collisions: np.ndarray
     events: int
@@ -45,12 +59,25 @@ class RunResult:
     cells: tuple
 
     def attrs(self) -> dict:
-        """The run attributes of the state file (issue 2, section 4)."""
+        """The run attributes written into a state file by ``python -m engine run``."""
         return dict(events=self.events, pp_collisions=self.pp_collisions,
                     wall_collisions=self.wall_collisions, energy_initial=self.energy_initial,
                     energy_final=self.energy_final, wall_seconds=self.wall_seconds,
                     stop_reason=self.stop_reason, cell_crossings=self.cell_crossings,
                     stale_events=self.stale_events)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Stops:
+    """The stop rules in the loop's relative time (see :func:`_drive`)."""
+
+    t_end: float  # until_time − t0, or inf
+    samples: np.ndarray  # absolute sample times, sorted
+    rel_samples: np.ndarray  # samples − t0
+    target_pairs: int
+    e_target: float
+    ev_budget: float
+    reason_at_start: str | None  # a stop rule that holds before any event
 
 
 def _check_params(xi, xi_wall, tc):
@@ -59,6 +86,101 @@ def _check_params(xi, xi_wall, tc):
             raise InputError(f"{name} must be in [0, 1], got {v}")
     if not (math.isfinite(tc) and tc >= 0.0):
         raise InputError(f"tc must be a finite number >= 0, got {tc}")
+
+
+def _check_stops(state, xi, xi_wall, until_time, until_mean_collisions, until_pp_collisions,
+                 until_energy_fraction, max_events, sample_times, energy0) -> _Stops:
+    """Validate the stop rules and sample times; express them relative to the state's time."""
+    n = state.n
+    t0 = state.time
+    stops = {"until_time": until_time, "until_mean_collisions": until_mean_collisions,
+             "until_pp_collisions": until_pp_collisions,
+             "until_energy_fraction": until_energy_fraction, "max_events": max_events}
+    for name, v in stops.items():
+        if v is not None and not (math.isfinite(float(v)) and float(v) >= 0):
+            raise InputError(f"{name} must be a finite number >= 0, got {v}")
+    for name in ("until_pp_collisions", "max_events"):
+        v = stops[name]
+        if v is not None and float(v) != int(v):
+            raise InputError(f"{name} must be a whole number, got {v}")
+    if until_time is not None and until_time < t0:
+        raise InputError(f"until_time {until_time} is before the state's time {t0}")
+    can_end = (until_time is not None or max_events is not None
+               or (until_mean_collisions is not None or until_pp_collisions is not None)
+               or (until_energy_fraction is not None and until_energy_fraction > 0
+                   and min(xi, xi_wall) < 1.0)
+               or state.boundary == "open")
+    if not can_end:
+        raise InputError("no stop condition that can end the run: give until_time, "
+                         "until_mean_collisions, max_events, or until_energy_fraction > 0 "
+                         "with xi < 1 (an inelastic gas never loses all its energy)")
+    if sample_times is None:
+        sample_times = np.empty(0)
+    sample_times = np.sort(np.asarray(sample_times, dtype=np.float64))
+    if sample_times.size and (sample_times[0] < t0 or not np.isfinite(sample_times).all()):
+        raise InputError("sample times must be finite and not before the state's time")
+    target_pairs = np.iinfo(np.int64).max
+    if until_mean_collisions is not None:
+        target_pairs = int(math.ceil(float(until_mean_collisions) * n / 2.0 - 1e-9))
+    if until_pp_collisions is not None:
+        target_pairs = min(target_pairs, int(until_pp_collisions))
+    e_target = -math.inf
+    if until_energy_fraction is not None:
+        e_target = float(until_energy_fraction) * energy0
+    reason = None
+    if target_pairs <= 0:
+        reason = "mean_collisions"
+    if e_target >= energy0 and until_energy_fraction is not None:
+        reason = "energy_fraction"
+    # Every time the loop sees is relative to t0: no arithmetic happens at the scale of t0
+    # (a float64 at 1e15 holds ±0.125); t0 is added only to what is reported.
+    return _Stops(t_end=math.inf if until_time is None else float(until_time) - t0,
+                  samples=sample_times, rel_samples=sample_times - t0,
+                  target_pairs=target_pairs, e_target=e_target,
+                  ev_budget=math.inf if max_events is None else int(max_events),
+                  reason_at_start=reason)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Loop:
+    """The jitted loop's arrays for one run (engine.loop documents them)."""
+
+    arrays: tuple  # (par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst)
+    D: np.ndarray
+    K: np.ndarray
+    ctr: np.ndarray
+    fst: np.ndarray
+    cells: tuple
+
+
+def _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0) -> _Loop:
+    """Lay the grid, fill the loop's arrays and pack the kernel parameters."""
+    grid, nx, ny, large_mask = plan_grid(state.radius, state.box_width, state.box_height,
+                                         state.boundary, cell_factor, use_grid)
+    W, H = state.box_width, state.box_height
+    D, EV, K, LNK, head = L.allocate(state.n, nx * ny)
+    D[:, L.X] = state.x
+    D[:, L.Y] = state.y
+    D[:, L.VX] = state.vx
+    D[:, L.VY] = state.vy
+    D[:, L.R] = state.radius
+    D[:, L.M] = state.mass
+    D[:, L.TLAST] = -np.inf
+    K[:, L.LARGE] = large_mask
+    vmax = float(np.sqrt((state.vx**2 + state.vy**2).max()))
+    t_scale = min(W, H) / vmax if vmax > 0 else 1.0
+    par, ipar = L.pack_params(
+        box_width=W, box_height=H, cell_width=W / nx, cell_height=H / ny, xi=xi,
+        xi_wall=xi_wall, tc=tc, collapse_gap=COLLAPSE_GAP * t_scale,
+        small_radius_max=float(state.radius[~large_mask].max()),
+        boundary={"walls": L.WALLS, "periodic": L.PERIODIC, "open": L.OPEN}[state.boundary],
+        grid=int(grid), nx=nx, ny=ny, collapse_count=COLLAPSE_COUNT)
+    large = np.flatnonzero(large_mask).astype(np.int32)
+    hk, hd, hpos = heap_arrays(state.n)
+    ctr = np.zeros(5, np.int64)
+    fst = np.array([0.0, energy0])
+    arrays = (par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst)
+    return _Loop(arrays, D, K, ctr, fst, (nx, ny, int(large.size)) if grid else (0, 0, 0))
 
 
 def _compiled() -> bool:
@@ -88,57 +210,11 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
     _check_params(xi, xi_wall, tc)
     if check:
         validate(state)
-    n = state.n
-    t0 = state.time
-    stops = [until_time, until_mean_collisions, until_pp_collisions, until_energy_fraction,
-             max_events]
-    for name, v in zip(("until_time", "until_mean_collisions", "until_pp_collisions",
-                        "until_energy_fraction", "max_events"), stops):
-        if v is not None and not (math.isfinite(float(v)) and float(v) >= 0):
-            raise InputError(f"{name} must be a finite number >= 0, got {v}")
-    for name, v in (("until_pp_collisions", until_pp_collisions), ("max_events", max_events)):
-        if v is not None and float(v) != int(v):
-            raise InputError(f"{name} must be a whole number, got {v}")
-    if until_time is not None and until_time < t0:
-        raise InputError(f"until_time {until_time} is before the state's time {t0}")
-    can_end = (until_time is not None or max_events is not None
-               or (until_mean_collisions is not None or until_pp_collisions is not None)
-               or (until_energy_fraction is not None and until_energy_fraction > 0
-                   and min(xi, xi_wall) < 1.0)
-               or state.boundary == "open")
-    if not can_end:
-        raise InputError("no stop condition that can end the run: give until_time, "
-                         "until_mean_collisions, max_events, or until_energy_fraction > 0 "
-                         "with xi < 1 (an inelastic gas never loses all its energy)")
-    if sample_times is None:
-        sample_times = np.empty(0)
-    sample_times = np.sort(np.asarray(sample_times, dtype=np.float64))
-    if sample_times.size and (sample_times[0] < t0 or not np.isfinite(sample_times).all()):
-        raise InputError("sample times must be finite and not before the state's time")
-
-    grid, nx, ny, large_mask = plan_grid(state.radius, state.box_width, state.box_height,
-                                         state.boundary, cell_factor, use_grid)
-    W, H = state.box_width, state.box_height
-    D, EV, K, LNK, head = L.allocate(n, nx * ny)
-    D[:, L.X] = state.x
-    D[:, L.Y] = state.y
-    D[:, L.VX] = state.vx
-    D[:, L.VY] = state.vy
-    D[:, L.R] = state.radius
-    D[:, L.M] = state.mass
-    D[:, L.TLAST] = -np.inf
-    K[:, L.LARGE] = large_mask
     energy0 = state.kinetic_energy()
-    vmax = float(np.sqrt((state.vx**2 + state.vy**2).max()))
-    t_scale = min(W, H) / vmax if vmax > 0 else 1.0
-    bnd = {"walls": L.WALLS, "periodic": L.PERIODIC, "open": L.OPEN}[state.boundary]
-    par = np.array([W, H, W / nx, H / ny, xi, xi_wall, tc, COLLAPSE_GAP * t_scale,
-                    float(state.radius[~large_mask].max())], np.float64)
-    ipar = np.array([bnd, int(grid), nx, ny, COLLAPSE_COUNT], np.int64)
-    large = np.flatnonzero(large_mask).astype(np.int32)
-    hk, hd, hpos = heap_arrays(n)
-    ctr = np.zeros(5, np.int64)
-    fst = np.array([0.0, energy0])
+    stops = _check_stops(state, xi, xi_wall, until_time, until_mean_collisions,
+                         until_pp_collisions, until_energy_fraction, max_events, sample_times,
+                         energy0)
+    loop = _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0)
 
     tc0 = _time.perf_counter()
     compiled_before = _compiled()
@@ -147,29 +223,36 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
     compile_seconds = _time.perf_counter() - tc0 if not compiled_before else 0.0
 
     tw = _time.perf_counter()
+    par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst = loop.arrays
     L.setup(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, np.empty(D.shape[0]))
-    arrays = (par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst)
-
-    # Every time the loop sees is relative: its clock starts at 0 and each rebase moves the
-    # origin to the time reached, by the loop's own (small) time.  The state's absolute time t0
-    # is added only to what is reported; no arithmetic happens at the scale of t0 (a float64 at
-    # 1e15 holds ±0.125).
-    elapsed = 0.0  # time from t0 to the loop's current origin
-    t_end = math.inf if until_time is None else float(until_time) - t0
-    rel_samples = sample_times - t0
-    target_pairs = np.iinfo(np.int64).max
-    if until_mean_collisions is not None:
-        target_pairs = int(math.ceil(float(until_mean_collisions) * n / 2.0 - 1e-9))
-    if until_pp_collisions is not None:
-        target_pairs = min(target_pairs, int(until_pp_collisions))
-    e_target = -math.inf
-    if until_energy_fraction is not None:
-        e_target = float(until_energy_fraction) * energy0
-    ev_budget = math.inf if max_events is None else int(max_events)
     show = sys.stderr.isatty() if progress is None else bool(progress)
+    reason, elapsed = _drive(state, loop, stops, on_sample, show, energy0)
+    wall_seconds = _time.perf_counter() - tw
+    # a run that stopped at until_time is exactly there; otherwise t0 plus the time elapsed
+    final = _snapshot(state, D, float(until_time) if reason == "time" else state.time + elapsed)
+    return RunResult(
+        state=final, collisions=K[:, L.COLL].astype(np.int64), events=int(ctr[L.C_EVENTS]),
+        pp_collisions=int(ctr[L.C_PAIRS]), wall_collisions=int(ctr[L.C_WALLS]),
+        cell_crossings=int(ctr[L.C_CROSS]), stale_events=int(ctr[L.C_STALE]),
+        energy_initial=energy0, energy_final=final.kinetic_energy(),
+        wall_seconds=wall_seconds, compile_seconds=compile_seconds, stop_reason=reason,
+        cells=loop.cells)
+
+
+def _drive(state, loop, stops, on_sample, show, energy0):
+    """Call the jitted loop chunk by chunk until a stop rule holds; return (reason, elapsed).
+
+    The loop's clock starts at 0; after each call every disk is brought to the time reached
+    and that time, in the loop's own small units, becomes the new origin (``elapsed`` sums
+    them).  Samples are taken at the loop's relative times.
+    """
+    par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst = loop.arrays
+    n = state.n
+    t0 = state.time
+    elapsed = 0.0  # time from t0 to the loop's current origin
     k_sample = 0
+    rel_samples = stops.rel_samples
     last_report = _time.perf_counter()
-    reason = None
 
     def counters():
         return dict(events=int(ctr[L.C_EVENTS]), pp_collisions=int(ctr[L.C_PAIRS]),
@@ -183,35 +266,33 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
         L.shift(tl, D, EV, hk)
         elapsed += tl
 
-    if target_pairs <= 0:
-        reason = "mean_collisions"
-    if e_target >= energy0 and until_energy_fraction is not None:
-        reason = "energy_fraction"
+    reason = stops.reason_at_start
     while reason is None:
         next_sample = rel_samples[k_sample] if k_sample < rel_samples.size else math.inf
-        t_stop = min(t_end, next_sample)
-        remaining = ev_budget - ctr[L.C_EVENTS]
+        t_stop = min(stops.t_end, next_sample)
+        remaining = stops.ev_budget - ctr[L.C_EVENTS]
         if remaining <= 0:
             reason = "max_events"
             break
         chunk = int(min(CHUNK, remaining))
-        code = L.advance(*arrays, t_stop - elapsed, chunk, target_pairs, e_target)
+        code = L.advance(*loop.arrays, t_stop - elapsed, chunk, stops.target_pairs,
+                         stops.e_target)
         if code == L.R_TIME:
             rebase(t_stop - elapsed)
             if t_stop == next_sample:
                 while k_sample < rel_samples.size and rel_samples[k_sample] <= t_stop:
                     if on_sample is not None:
-                        ts = float(sample_times[k_sample])
+                        ts = float(stops.samples[k_sample])
                         on_sample(ts, _snapshot(state, D, ts), counters())
                     k_sample += 1
-            if t_stop >= t_end:
+            if t_stop >= stops.t_end:
                 reason = "time"
             continue
         # the loop stopped at an event: move the origin there to keep clocks small
         rebase(fst[0])
         fst[0] = 0.0
         if code == L.R_CHUNK:
-            if ctr[L.C_EVENTS] >= ev_budget:
+            if ctr[L.C_EVENTS] >= stops.ev_budget:
                 reason = "max_events"
             elif show and _time.perf_counter() - last_report > 1.0:
                 last_report = _time.perf_counter()
@@ -220,20 +301,14 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
                                  f"E/E0 = {fst[1] / energy0 if energy0 else 0:.4g}   ")
                 sys.stderr.flush()
             continue
-        if code == L.R_NOEVENTS and (t_end < math.inf or k_sample < rel_samples.size):
+        if code == L.R_NOEVENTS and (stops.t_end < math.inf or k_sample < rel_samples.size):
             # nothing more will happen: later states are this one moved on, and the loop
             # reaches the remaining sample times and until_time through R_TIME
             continue
         reason = L.REASONS[code]
-    wall_seconds = _time.perf_counter() - tw
     if show:
         sys.stderr.write("\n")
-    # a run that stopped at until_time is exactly there; otherwise t0 plus the time elapsed
-    final = _snapshot(state, D, float(until_time) if reason == "time" else t0 + elapsed)
-    return RunResult(final, K[:, L.COLL].astype(np.int64), int(ctr[L.C_EVENTS]), int(ctr[L.C_PAIRS]),
-                     int(ctr[L.C_WALLS]), int(ctr[L.C_CROSS]), int(ctr[L.C_STALE]), energy0,
-                     final.kinetic_energy(), wall_seconds, compile_seconds, reason,
-                     (nx, ny, int(large.size)) if grid else (0, 0, 0))
+    return reason, elapsed
 
 
 def _snapshot(state, D, t_abs) -> State:
@@ -261,8 +336,10 @@ def _warm():
     D[:, L.R] = 0.05
     D[:, L.M] = 1.0
     D[:, L.TLAST] = -np.inf
-    par = np.array([1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 1e-12, 0.05])
-    ipar = np.array([L.WALLS, 0, 1, 1, 100], np.int64)
+    par, ipar = L.pack_params(box_width=1.0, box_height=1.0, cell_width=1.0, cell_height=1.0,
+                              xi=1.0, xi_wall=1.0, tc=0.0, collapse_gap=1e-12,
+                              small_radius_max=0.05, boundary=L.WALLS, grid=0, nx=1, ny=1,
+                              collapse_count=100)
     hk, hd, hpos = heap_arrays(n)
     large = np.zeros(0, np.int32)
     L.setup(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, np.empty(D.shape[0]))
