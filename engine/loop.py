@@ -57,6 +57,9 @@ REASONS = {R_TIME: "time", R_CHUNK: "chunk", R_PAIRS: "mean_collisions",
            R_ENERGY: "energy_fraction", R_NOEVENTS: "no_events",
            R_COLLAPSE: "inelastic_collapse"}
 C_EVENTS, C_PAIRS, C_WALLS, C_CROSS, C_STALE = range(5)
+#: ``fst``: the time of the last event, the kinetic energy, and the collision virial
+#: Σ r_ij·Δp_i over the pair collisions so far (r_ij = x_i − x_j, minimum image)
+F_TIME, F_ENERGY, F_VIRIAL = range(3)
 
 #: The kernels' parameters, packed by name in one place (:func:`pack_params`): the float64
 #: array ``par`` and the int64 array ``ipar`` hold them in this order.
@@ -284,7 +287,7 @@ def _move(k, t, D):
 
 
 @njit(cache=True, inline="always")
-def _pair_event(i, j, t, energy, e_target, par, ipar, D, K, ctr):
+def _pair_event(i, j, t, energy, e_target, par, ipar, D, K, ctr, fst):
     """Collide i with j at t (both moved there); return (energy, stop code or -1)."""
     _move(j, t, D)
     dx = D[j, X] - D[i, X]
@@ -295,6 +298,8 @@ def _pair_event(i, j, t, energy, e_target, par, ipar, D, K, ctr):
     e = restitution(t, D[i, TLAST], D[j, TLAST], par[P_XI], par[P_TC])
     vxi, vyi, vxj, vyj, de = pair_rule(dx, dy, D[i, VX], D[i, VY], D[j, VX], D[j, VY],
                                        D[i, M], D[j, M], e)
+    # the impulse's virial, for the pressure (engine.theory): dx points from i to j
+    fst[F_VIRIAL] -= D[i, M] * ((vxi - D[i, VX]) * dx + (vyi - D[i, VY]) * dy)
     D[i, VX] = vxi
     D[i, VY] = vyi
     D[j, VX] = vxj
@@ -395,10 +400,10 @@ def advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst,
 
     Stops before any event later than ``t_stop`` (R_TIME), after ``max_events`` events
     (R_CHUNK), once ``ctr[C_PAIRS] >= target_pairs`` (R_PAIRS), once the kinetic energy
-    ``fst[1]`` falls to ``e_target`` (R_ENERGY), when no event is left (R_NOEVENTS) or on
-    inelastic collapse (R_COLLAPSE).  ``fst[0]`` is the time of the last event.
+    ``fst[F_ENERGY]`` falls to ``e_target`` (R_ENERGY), when no event is left (R_NOEVENTS) or
+    on inelastic collapse (R_COLLAPSE).  ``fst[F_TIME]`` is the time of the last event.
     """
-    energy = fst[1]
+    energy = fst[F_ENERGY]
     done = 0
     reason = R_CHUNK
     while done < max_events:
@@ -411,7 +416,7 @@ def advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst,
             break
         i = hd[0]
         done += 1
-        fst[0] = t
+        fst[F_TIME] = t
         _move(i, t, D)
         j = -1  # second disk to predict again, if any
         full = True  # full prediction, or only the cells a crossing brought in view
@@ -423,7 +428,8 @@ def advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst,
                 ctr[C_STALE] += 1
                 j = -1
             else:
-                energy, stop = _pair_event(i, j, t, energy, e_target, par, ipar, D, K, ctr)
+                energy, stop = _pair_event(i, j, t, energy, e_target, par, ipar, D, K, ctr,
+                                           fst)
                 if stop < 0 and ctr[C_PAIRS] >= target_pairs:
                     stop = R_PAIRS
         elif EV[i, WT] <= EV[i, CT]:
@@ -443,7 +449,7 @@ def advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst,
             reason = stop
             break
     ctr[C_EVENTS] += done
-    fst[1] = energy
+    fst[F_ENERGY] = energy
     return reason
 
 

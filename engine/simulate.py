@@ -42,6 +42,9 @@ class RunResult:
         stop_reason: ``time``, ``mean_collisions``, ``energy_fraction``, ``max_events``,
             ``no_events`` or ``inelastic_collapse``.
         cells: (nx, ny, number of large disks), (0, 0, 0) without a grid.
+        virial: Σ r_ij·Δp_i over this run's pair collisions (r_ij = x_i − x_j at contact,
+            minimum image; Δp_i the impulse on i), for the pressure
+            P A = N kT + virial / (d · duration), d = 2 (engine.theory).
     """
 
     state: State
@@ -57,6 +60,7 @@ class RunResult:
     compile_seconds: float
     stop_reason: str
     cells: tuple
+    virial: float
 
     def attrs(self) -> dict:
         """The run attributes written into a state file by ``python -m engine run``."""
@@ -178,7 +182,7 @@ def _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0) -> _Loop:
     large = np.flatnonzero(large_mask).astype(np.int32)
     hk, hd, hpos = heap_arrays(state.n)
     ctr = np.zeros(5, np.int64)
-    fst = np.array([0.0, energy0])
+    fst = np.array([0.0, energy0, 0.0])  # L.F_TIME, L.F_ENERGY, L.F_VIRIAL
     arrays = (par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst)
     return _Loop(arrays, D, K, ctr, fst, (nx, ny, int(large.size)) if grid else (0, 0, 0))
 
@@ -202,7 +206,8 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
     is left (``no_events``: an open two-body system after scattering) or on inelastic
     collapse.  ``on_sample(t, state, counters)`` is called at each of ``sample_times`` with
     a copy of the state advanced exactly to t (counters: events, pp_collisions,
-    wall_collisions, mean_collisions, energy).
+    wall_collisions, mean_collisions, energy, virial — the last the running sum of
+    :attr:`RunResult.virial`).
     """
     xi = float(xi)
     xi_wall = xi if xi_wall is None else float(xi_wall)
@@ -236,7 +241,7 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
         cell_crossings=int(ctr[L.C_CROSS]), stale_events=int(ctr[L.C_STALE]),
         energy_initial=energy0, energy_final=final.kinetic_energy(),
         wall_seconds=wall_seconds, compile_seconds=compile_seconds, stop_reason=reason,
-        cells=loop.cells)
+        cells=loop.cells, virial=float(fst[L.F_VIRIAL]))
 
 
 def _drive(state, loop, stops, on_sample, show, energy0):
@@ -257,7 +262,8 @@ def _drive(state, loop, stops, on_sample, show, energy0):
     def counters():
         return dict(events=int(ctr[L.C_EVENTS]), pp_collisions=int(ctr[L.C_PAIRS]),
                     wall_collisions=int(ctr[L.C_WALLS]),
-                    mean_collisions=2.0 * ctr[L.C_PAIRS] / n, energy=float(fst[1]))
+                    mean_collisions=2.0 * ctr[L.C_PAIRS] / n, energy=float(fst[L.F_ENERGY]),
+                    virial=float(fst[L.F_VIRIAL]))
 
     def rebase(tl):
         """Bring every disk to the loop's time tl and make tl the new origin."""
@@ -289,8 +295,8 @@ def _drive(state, loop, stops, on_sample, show, energy0):
                 reason = "time"
             continue
         # the loop stopped at an event: move the origin there to keep clocks small
-        rebase(fst[0])
-        fst[0] = 0.0
+        rebase(fst[L.F_TIME])
+        fst[L.F_TIME] = 0.0
         if code == L.R_CHUNK:
             if ctr[L.C_EVENTS] >= stops.ev_budget:
                 reason = "max_events"
@@ -298,7 +304,7 @@ def _drive(state, loop, stops, on_sample, show, energy0):
                 last_report = _time.perf_counter()
                 sys.stderr.write(f"\r  t = {t0 + elapsed:.6g}  events = {ctr[L.C_EVENTS]:.3e}  "
                                  f"collisions/disk = {2.0 * ctr[L.C_PAIRS] / n:.4g}  "
-                                 f"E/E0 = {fst[1] / energy0 if energy0 else 0:.4g}   ")
+                                 f"E/E0 = {fst[L.F_ENERGY] / energy0 if energy0 else 0:.4g}   ")
                 sys.stderr.flush()
             continue
         if code == L.R_NOEVENTS and (stops.t_end < math.inf or k_sample < rel_samples.size):
@@ -344,6 +350,6 @@ def _warm():
     large = np.zeros(0, np.int32)
     L.setup(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, np.empty(D.shape[0]))
     L.advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, np.zeros(5, np.int64),
-              np.zeros(2), 1.0, 10, 1 << 60, -1.0)
+              np.zeros(3), 1.0, 10, 1 << 60, -1.0)
     L.sync(0.0, D)
     L.shift(0.0, D, EV, hk)
