@@ -1,4 +1,4 @@
-"""Time the packing generators of engine.configs.
+"""Time the packing generators of engine.packing.
 
     .venv/bin/python benchmarks/bench_configs.py [--repeat 5] [--warm-cache] [--quick]
 
@@ -44,13 +44,13 @@ def main(argv=None) -> int:
 
     if not args.warm_cache:
         os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="bench_configs_numba_")
-    from engine import configs  # after NUMBA_CACHE_DIR is set
+    from engine import packing  # after NUMBA_CACHE_DIR is set
 
     t = time.perf_counter()
-    configs.make_packing(50, 0.3, None, "rsa", 0)
+    packing.make_packing(50, 0.3, None, "rsa", 0)
     t_rsa = time.perf_counter() - t
     t = time.perf_counter()
-    configs.make_packing(50, 0.7, None, "dense", 0)
+    packing.make_packing(50, 0.7, None, "dense", 0)
     t_dense = time.perf_counter() - t
     what = "load from cache" if args.warm_cache else "compile"
     print(f"first call ({what}): rsa + check {t_rsa:.2f} s, dense {t_dense:.2f} s")
@@ -66,7 +66,7 @@ def main(argv=None) -> int:
         times, work = [], []
         for seed in range(1, args.repeat + 1):
             t = time.perf_counter()
-            _, attrs = configs.make_packing(n, phi, region, method, seed, time_budget=600,
+            _, attrs = packing.make_packing(n, phi, region, method, seed, time_budget=600,
                                             **opts)
             times.append(time.perf_counter() - t)
             work.append(attrs.get("rsa_trials", attrs.get("dense_fire_steps")))

@@ -43,16 +43,20 @@ def lattice(n, phi, seed=1, boundary="periodic", r=None):
 def measure(st, ncoll, repeats, cell_factor):
     warm = run(st, until_mean_collisions=2, cell_factor=cell_factor, check=False)
     st = warm.state
-    rates, epc, mem = [], [], []
-    for k in range(repeats):
+    rates, cpu_rates, epc, mem = [], [], [], []
+    for _ in range(repeats):
         tracemalloc.start()
+        cpu = time.process_time()
         res = run(st, until_pp_collisions=ncoll, cell_factor=cell_factor, check=False)
+        cpu = time.process_time() - cpu
         peak = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
         rates.append(res.pp_collisions / res.wall_seconds)
+        cpu_rates.append(res.pp_collisions / cpu)
         epc.append(res.events / res.pp_collisions)
         mem.append(peak / st.n)
-    return statistics.median(rates), statistics.median(epc), statistics.median(mem), res
+    med = statistics.median
+    return med(rates), med(cpu_rates), med(epc), med(mem), res
 
 
 def main(argv=None):
@@ -74,19 +78,19 @@ def main(argv=None):
                for phi in (0.01, 0.3) for n in sizes]
     systems.append(("seed gas, walls", 1000,
                     lambda: lattice(1000, 0, boundary="walls", r=0.001)))
-    print(f"{'system':<20} {'N':>8} {'collisions/s':>13} {'cost vs 1e4':>11} "
+    print(f"{'system':<20} {'N':>8} {'collisions/s':>13} {'coll/CPU s':>13} {'cost vs 1e4':>11} "
           f"{'events/coll':>11} {'bytes/disk':>10} {'cells':>11}")
     ref = {}
     for name, n, make in systems:
         ncoll = max(10**6, 5 * n) // (10 if args.quick else 1)
-        rate, epc, mem, res = measure(make(), ncoll, args.repeats, args.cell_factor)
+        rate, cpu_rate, epc, mem, res = measure(make(), ncoll, args.repeats, args.cell_factor)
         if n == 10**4:
-            ref[name] = rate
-        rows.append((name, n, rate, epc, mem, res.cells))
-    for name, n, rate, epc, mem, cells in rows:
-        rel = ref.get(name, float("nan")) / rate
-        print(f"{name:<20} {n:>8d} {rate:>13.3e} {rel:>11.2f} {epc:>11.2f} {mem:>10.0f} "
-              f"{cells[0]:>5d}x{cells[1]:<5d}")
+            ref[name] = cpu_rate
+        rows.append((name, n, rate, cpu_rate, epc, mem, res.cells))
+    for name, n, rate, cpu_rate, epc, mem, cells in rows:
+        rel = ref.get(name, float("nan")) / cpu_rate
+        print(f"{name:<20} {n:>8d} {rate:>13.3e} {cpu_rate:>13.3e} {rel:>11.2f} {epc:>11.2f} "
+              f"{mem:>10.0f} {cells[0]:>5d}x{cells[1]:<5d}")
     sys.stdout.flush()
 
 

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from engine import make_state, read_state, run, write_state
-from engine.grid import first_overlap
+from engine.cells import first_overlap
 
 
 def lattice_state(n, phi, seed, boundary="periodic", v0=1.0, jitter=0.2):

@@ -1,4 +1,4 @@
-"""Tests of engine.scenes and engine.merge: each scene on small parameters, the physics each
+"""Tests of engine.scenes and engine.scenes.merge: each scene on small parameters, the physics each
 figure rests on, the files (exactly the documented variables, CF attributes, provenance),
 the command line's errors, and merging members and sweeps."""
 
@@ -14,8 +14,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from engine import analysis as A
-from engine import merge, scenes
+from engine import scenes
+from engine import theory as A
+from engine.scenes import merge
 from engine.errors import InputError
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -1,4 +1,4 @@
-"""The engine's stiff and extreme cases (engine/stability.py), one test each, and the writers.
+"""The engine's stiff and extreme cases (engine/reports/stability_cases.py), one test each, and the writers.
 
 The suite runs in full (10^7 collisions for the energy drift) unless STABILITY_QUICK=1, which
 shrinks the long cases; the full suite takes about 20-60 s on two cores.
@@ -14,17 +14,18 @@ import sys
 import numpy as np
 import pytest
 
-from engine import stability as S
+from engine.reports import stability as S
+from engine.reports import stability_cases as C
 
 QUICK = os.environ.get("STABILITY_QUICK", "") not in ("", "0")
 
 
-def _message(rec: S.Record) -> str:
+def _message(rec: C.Record) -> str:
     return (f"{rec.name}: worst {rec.metric} = {rec.worst:.3g} (threshold {rec.threshold:.3g}); "
             f"stop {rec.stop_reason}; {rec.details}")
 
 
-@pytest.mark.parametrize("name", list(S.CASES))
+@pytest.mark.parametrize("name", list(C.CASES))
 def test_case(name):
     rec = S.run_suite([name], quick=QUICK)[0]
     assert rec.name == name
@@ -35,13 +36,13 @@ def test_case(name):
 # --------------------------------------------------------------------------- helpers
 
 def test_triangular_bed_has_the_asked_packing_and_no_overlap():
-    st = S.triangular_bed(0.80, 32, 36, seed=3)
+    st = C.triangular_bed(0.80, 32, 36, seed=3)
     phi = st.n * math.pi * st.radius[0] ** 2 / (st.box_width * st.box_height)
     assert abs(phi - 0.80) < 1e-12
-    assert S.max_overlap(st) == 0.0
+    assert C.max_overlap(st) == 0.0
     assert abs(st.vx.sum()) < 1e-9 and abs(st.vy.sum()) < 1e-9
-    walls = S.triangular_bed(0.5, 15, 20, seed=3, boundary="walls")
-    assert S.max_overlap(walls) == 0.0
+    walls = C.triangular_bed(0.5, 15, 20, seed=3, boundary="walls")
+    assert C.max_overlap(walls) == 0.0
 
 
 def test_max_overlap_measures_depth():
@@ -49,14 +50,14 @@ def test_max_overlap_measures_depth():
 
     st = make_state([0.3, 0.3 + 0.1 * (1 - 1e-10)], [0.5, 0.5], 0.0, 0.0, 0.05, 1.0,
                     check=False)
-    assert abs(S.max_overlap(st) - 1e-10) < 1e-15
+    assert abs(C.max_overlap(st) - 1e-10) < 1e-15
     # across the periodic boundary, and a large disk against a small one
     st = make_state([0.01, 0.99 + 1e-6], [0.5, 0.5], 0.0, 0.0, [0.01, 0.01], 1.0,
                     boundary="periodic", check=False)
-    assert abs(S.max_overlap(st) - 1e-6 / 0.02) < 1e-12
+    assert abs(C.max_overlap(st) - 1e-6 / 0.02) < 1e-12
     st = make_state([0.5, 0.5 + 0.2, 0.1, 0.1], [0.5, 0.5, 0.1, 0.15], 0.0, 0.0,
                     [0.19, 0.011, 0.01, 0.01], 1.0, check=False)
-    assert abs(S.max_overlap(st) - 0.001 / 0.201) < 1e-12
+    assert abs(C.max_overlap(st) - 0.001 / 0.201) < 1e-12
 
 
 def test_exact_row_reference_knows_the_three_body_collapse_threshold():
@@ -64,17 +65,17 @@ def test_exact_row_reference_knows_the_three_body_collapse_threshold():
     from fractions import Fraction as F
 
     x = [F(0), F(3, 10), F(6, 10)]
-    k_above, *_ = S._row_exact(x, [1, 0, 0], F(1, 10), F(8, 100), 300, F(100))
-    k_below, *_ = S._row_exact(x, [1, 0, 0], F(1, 10), F(6, 100), 300, F(100))
+    k_above, *_ = C._row_exact(x, [1, 0, 0], F(1, 10), F(8, 100), 300, F(100))
+    k_below, *_ = C._row_exact(x, [1, 0, 0], F(1, 10), F(6, 100), 300, F(100))
     assert k_above < 300 and k_below == 300
 
 
 # --------------------------------------------------------------------------- writers
 
 def _fake_records():
-    return [S.Record("a", "checks a", 1e-12, 1e-10, "energy", 10, 5, 0.01, True, "time",
+    return [C.Record("a", "checks a", 1e-12, 1e-10, "energy", 10, 5, 0.01, True, "time",
                      "details a"),
-            S.Record("b|c", "checks | b", math.inf, 0.0, "stop", 0, 0, 0.0, False, "max_events",
+            C.Record("b|c", "checks | b", math.inf, 0.0, "stop", 0, 0, 0.0, False, "max_events",
                      "")]
 
 
@@ -104,7 +105,7 @@ def test_writers_produce_files_that_reopen(tmp_path):
 
 def test_command_line_writes_both_reports(tmp_path):
     md, nc = tmp_path / "s.md", tmp_path / "s.nc"
-    p = subprocess.run([sys.executable, "-m", "engine.stability", "--out-md", md, "--out-nc", nc,
+    p = subprocess.run([sys.executable, "-m", "engine", "stability", "--out-md", md, "--out-nc", nc,
                         "--quick", "--cases", "head_on,wall_contact_away"],
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr

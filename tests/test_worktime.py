@@ -1,6 +1,6 @@
-"""The error-against-run-time report (engine/worktime.py): its theory and its quick mode.
+"""The error-against-run-time report (engine/reports/worktime.py): its theory and its quick mode.
 
-One run of ``python -m engine.worktime --quick`` (module fixture, ~15 s with the kernels
+One run of ``python -m engine worktime --quick`` (module fixture, ~15 s with the kernels
 cached) writes the three files; the tests then reopen them.  The theory is checked without
 the engine: Haff's τ against a numerical integration of dT/dt = −B T^{3/2}, Henderson's
 contact value against his equation of state, the mixture's cooling rates against a Monte
@@ -17,7 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine import worktime as W
+from engine import theory
+from engine.cli import main as cli_main
+from engine.reports import worktime as W
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -40,7 +42,7 @@ def report(tmp_path_factory):
     d = tmp_path_factory.mktemp("worktime")
     paths = {"nc": d / "error_vs_runtime.nc", "md": d / "error_vs_runtime.md",
              "png": d / "error_vs_runtime.png"}
-    cmd = [sys.executable, "-m", "engine.worktime", "--quick", "--out-nc", str(paths["nc"]),
+    cmd = [sys.executable, "-m", "engine", "worktime", "--quick", "--out-nc", str(paths["nc"]),
            "--out-md", str(paths["md"]), "--out-png", str(paths["png"]),
            "--bed-cache", str(d / "packings")]
     p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
@@ -55,8 +57,8 @@ def report(tmp_path_factory):
 def test_haff_tau_against_numerical_integration():
     xi, N, phi, m, T0 = 0.8, 2000, 0.15, 1.7, 2.3
     sigma = 2.0 * math.sqrt(phi / (math.pi * N))
-    B = W.haff_B(xi, N, sigma, phi, m)
-    tau = W.haff_tau(xi, N, sigma, phi, T0, m)
+    B = theory.haff_B(xi, N, sigma, phi, m)
+    tau = theory.haff_tau(xi, N, sigma, phi, T0, m)
 
     def f(T):
         return -B * T ** 1.5
@@ -75,40 +77,40 @@ def test_haff_tau_against_numerical_integration():
         if k in checks:
             checks[k] = T
     for k, Tn in checks.items():
-        exact = float(W.haff_temperature(k * h, T0, tau))
+        exact = float(theory.haff_temperature(k * h, T0, tau))
         assert abs(Tn / exact - 1.0) < 1e-10, (k, Tn, exact)
     # and τ from B: T(τ) = T0/4
-    assert float(W.haff_temperature(tau, T0, tau)) == pytest.approx(T0 / 4, rel=1e-15)
+    assert float(theory.haff_temperature(tau, T0, tau)) == pytest.approx(T0 / 4, rel=1e-15)
 
 
 def test_haff_rate_is_half_inelasticity_times_enskog_frequency():
     xi, n, sigma, phi, m, T = 0.9, 1000.0, 0.01, 0.1, 1.0, 0.7
-    zeta = W.haff_B(xi, n, sigma, phi, m) * math.sqrt(T)
-    omega = float(W.enskog_frequency(n, sigma, phi, T, m))
+    zeta = theory.haff_B(xi, n, sigma, phi, m) * math.sqrt(T)
+    omega = float(theory.enskog_frequency(n, sigma, phi, T, m))
     assert zeta == pytest.approx((1 - xi * xi) * omega / 2, rel=1e-14)
 
 
 def test_henderson_contact_value_from_equation_of_state():
     phi = np.linspace(0.01, 0.6, 30)
     Z = (1 + phi ** 2 / 8) / (1 - phi) ** 2
-    assert np.allclose(W.henderson_g(phi), (Z - 1) / (2 * phi), rtol=1e-13)
+    assert np.allclose(theory.henderson_g(phi), (Z - 1) / (2 * phi), rtol=1e-13)
 
 
 def test_cooling_rates_limits():
     # one species (equal masses and temperatures): Haff's ζ = (1 − α²) n χ σ √(π T/m)
     a, T, m = 0.85, 1.3, 2.0
-    z = W.cooling_rates([T, T], [m, m], [0.3, 0.7], a, n=2.0, sigma=0.5, chi=1.2)
+    z = theory.cooling_rates([T, T], [m, m], [0.3, 0.7], a, n=2.0, sigma=0.5, chi=1.2)
     assert np.allclose(z, (1 - a * a) * 2.0 * 1.2 * 0.5 * math.sqrt(math.pi * T / m), rtol=1e-13)
     # elastic, equal temperatures: no cooling, whatever the masses
-    assert np.allclose(W.cooling_rates([1.0, 1.0], [1.0, 4.0], [0.5, 0.5], 1.0), 0.0,
+    assert np.allclose(theory.cooling_rates([1.0, 1.0], [1.0, 4.0], [0.5, 0.5], 1.0), 0.0,
                        atol=1e-14)
-    g = W.hcs_temperature_ratio(1.0, 4.0, 0.5, 0.8)
-    z = W.cooling_rates([1.0, g], [1.0, 4.0], [0.5, 0.5], 0.8)
+    g = theory.hcs_temperature_ratio(1.0, 4.0, 0.5, 0.8)
+    z = theory.cooling_rates([1.0, g], [1.0, 4.0], [0.5, 0.5], 0.8)
     assert z[0] == pytest.approx(z[1], rel=1e-12)
-    assert W.hcs_temperature_ratio(1.0, 4.0, 0.5, 1.0) == 1.0
+    assert theory.hcs_temperature_ratio(1.0, 4.0, 0.5, 1.0) == 1.0
     # heavier species hotter, more so the more inelastic
-    assert 1.0 < W.hcs_temperature_ratio(1.0, 4.0, 0.5, 0.9) < g
-    assert W.hcs_temperature_ratio(1.0, 1.0, 0.5, 0.7) == pytest.approx(1.0, rel=1e-12)
+    assert 1.0 < theory.hcs_temperature_ratio(1.0, 4.0, 0.5, 0.9) < g
+    assert theory.hcs_temperature_ratio(1.0, 1.0, 0.5, 0.7) == pytest.approx(1.0, rel=1e-12)
 
 
 def test_cooling_rates_against_monte_carlo_collision_integral():
@@ -132,17 +134,17 @@ def test_cooling_rates_against_monte_carlo_collision_integral():
             vi2 = vi - (mu * (1 + a) * gn)[:, None] * nv
             dE = 0.5 * m[i] * (np.sum(vi2 ** 2, axis=1) - np.sum(vi ** 2, axis=1))
             z[i] -= x[j] * 2 * math.pi * np.mean(w * dE) / T[i]
-    assert np.allclose(z, W.cooling_rates(T, m, x, a), rtol=0.02)
+    assert np.allclose(z, theory.cooling_rates(T, m, x, a), rtol=0.02)
 
 
 def test_ks_uniform():
     u = (np.arange(1000) + 0.5) / 1000
-    assert W.ks_uniform(u) == pytest.approx(0.0005)
-    assert W.ks_uniform(np.full(10, 0.3)) == pytest.approx(0.7)
+    assert theory.ks_uniform(u) == pytest.approx(0.0005)
+    assert theory.ks_uniform(np.full(10, 0.3)) == pytest.approx(0.7)
 
 
 def test_bad_sizes_refused():
-    assert W.main(["--sizes", '{"gas": {"memberz": 3}}']) == 2
+    assert cli_main(["worktime", "--sizes", '{"gas": {"memberz": 3}}']) == 2
     assert W.main(["--experiments", "gas,nope"]) == 2
 
 

@@ -52,10 +52,10 @@ def register(sub):
 
 
 def main(args) -> int:
-    from . import __version__, source_hash
-    from .simulate import run
-    from .io import check_writable
-    from .state import read_state, write_state
+    from .. import __version__, source_hash
+    from ..simulate import run
+    from ..io import check_writable
+    from ..state import read_state, write_state
 
     check_writable(args.out)  # before any simulation: a bad --out costs nothing
     st = read_state(args.init, check=False)

@@ -1,11 +1,11 @@
-"""Error against run time: a work-precision report of the seed's experiments (issue 6A).
+"""Error against run time: a work-precision report of the seed's experiments.
 
 For every experiment an error is measured against an answer that does not come from the
 engine (a closed form, a law of kinetic theory, exact conservation, or the experiment's own
 converged limit), and plotted against the wall-clock seconds it cost while the knob that buys
 accuracy varies, as numerical libraries publish work-precision diagrams.
 
-    python -m engine.worktime --out-nc results/reports/error_vs_runtime.nc \
+    python -m engine worktime --out-nc results/reports/error_vs_runtime.nc \
         --out-md results/reports/error_vs_runtime.md \
         --out-png results/reports/error_vs_runtime.png [--quick] [--sizes JSON] [--seed S]
 
@@ -39,94 +39,8 @@ take milliseconds, is timed ``repeats`` times (median).  Where a knob value reus
 run (collisions K along one trajectory, continued from checkpoint to checkpoint), its seconds
 are those spent up to it.
 
-Haff's law (homogeneous cooling, experiment ``haff``)
------------------------------------------------------
-Equal hard disks of diameter σ = 2r and mass m, number density n = N/L², area fraction φ, in a
-periodic box with restitution ξ and no mean flow; granular temperature T = ⟨½ m v²⟩ = E/N
-(2D: one T per disk, ½ T per degree of freedom).
-
-*Collision frequency.*  A disk meets, relative to another, a strip of width 2σ, so with Enskog's
-contact value g(σ) of the pair correlation a disk collides at the rate
-ω = n g(σ) · 2σ · ⟨|v12|⟩.  For Maxwellian velocities each component of v12 = v1 − v2 is
-normal with variance 2T/m, so |v12| is Rayleigh with ⟨|v12|⟩ = √(π T/m) and
-
-    ω = 2 σ n g(σ) √(π T / m).
-
-*Energy loss.*  A collision with normal relative speed u = v12 · n̂ loses
-(1 − ξ²) (μ/2) u² = (1 − ξ²) m u² / 4 (reduced mass μ = m/2).  Collisions are weighted by u:
-with the impact parameter b uniform on (−σ, σ), u = |v12| cos α, b = σ sin α, so
-⟨u²⟩_coll = ⟨cos² α⟩_b ⟨|v12|³⟩ / ⟨|v12|⟩ = (2/3) · 3 (2T/m) = 4T/m (for a 2D Rayleigh law of
-scale s, ⟨v³⟩/⟨v⟩ = 3 s², s² = 2T/m).  Each collision thus takes (1 − ξ²) T from the gas, and a
-disk takes part in ω collisions per unit time, each shared by two disks:
-
-    dT/dt = −ζ T,   ζ = (1 − ξ²) ω / 2   (d = 2),   so   dT/dt = −B T^{3/2},
-    B = (1 − ξ²) n σ g(σ) √(π / m),
-
-whose solution is Haff's law (Haff 1983, J. Fluid Mech. 134, 401; Brilliantov & Pöschel,
-*Kinetic Theory of Granular Gases*, 2004, ch. 7)
-
-    T(t) = T0 / (1 + t/τ)²,   τ = 2 / (B √T0).
-
-(Check: dT/dt = −(2/τ) T0 (1 + t/τ)^-3 = −(2/(τ √T0)) T^{3/2}.)  Collisions per disk up to t:
-K(t) = ∫ω dt = ω0 τ ln(1 + t/τ) with ω0 τ = 4/(1 − ξ²).  The contact value is Henderson's
-(Mol. Phys. 30, 971, 1975): his equation of state Z = (1 + φ²/8)/(1 − φ)² with Z = 1 + 2φ g(σ)
-(2D virial route) gives g(σ) = (1 − 7φ/16)/(1 − φ)².
-
-The runs: N disks at φ placed by random sequential addition, Maxwellian velocities, a short
-elastic run (``equilibrate`` collisions per disk) so that the positions are those of an
-equilibrium hard-disk fluid rather than of RSA, then the mean velocity removed and the
-velocities scaled to T0 = E/N = 1 exactly; the inelastic run is sampled at t/τ on a grid and
-T(t)/T_Haff(t) is averaged over the members.  The deviation is max |⟨T⟩/T_Haff − 1| over
-t ≤ ``t_few`` τ and over the whole run.  Haff's law holds in the homogeneous state; a large
-system (N (1 − ξ²) large) is unstable to shear and density modes (clustering, Goldhirsch &
-Zanetti 1993), which make T(t) fall more slowly than Haff's law at late times.  A scan of φ
-at fixed N separates density effects from size effects, and a control measures the elastic
-collision frequency of the same starts against Enskog's ω (it tests g(σ), the starts and the
-engine, leaving inelasticity as the only difference).
-
-Measured at the full sizes (φ = 0.1, 8 members; see the table for the numbers of a run): the
-control agrees with Enskog–Henderson to ≤ 0.5 % (φ = 0.02 … 0.2); at t ≤ 3τ the deviation
-from Haff's law is ≈ 6 % (ξ = 0.9) and ≈ 10 % (ξ = 0.8), T falling more slowly than the law,
-the same for every N from 300 to 10⁴ (so not noise, which falls as 1/√N, nor system size),
-and it scales with density: 1.2 %, 3.4 %, 6 %, 10 % at φ = 0.02, 0.05, 0.1, 0.2 (ξ = 0.9).
-It is the cooling rate beyond Enskog's molecular chaos: after a few collisions per disk the
-loss per collision falls to ~0.95–0.97 of (1 − ξ²) T and the collision rate to ~0.98 of ω
-(velocity correlations that inelastic collisions build up; the kurtosis a2 ≈ −0.025 matches
-the Sonine value of van Noije & Ernst 1998 and accounts for only ~0.5 % of ζ).  Over
-t ≤ 10τ the deviation grows with N (ξ = 0.9: 4 % at N = 100 to 17 % at 10⁴; ξ = 0.8: 3 % to
-31 %): the shear and clustering instability of the larger boxes.  Only N = 100 (L ≈ 6
-mean free paths) looks closer to the law, because its noise is large and it is stable.
-
-Homogeneous cooling of the mixture (experiment ``hcs``)
--------------------------------------------------------
-Species i (mass m_i, number fraction x_i, temperature T_i = ⟨½ m_i v²⟩_i) in the Maxwellian
-approximation with one diameter σ for every pair (the seed's mixture: equal radii, masses 1
-and 4, half and half), constant restitution α.  In an i–j collision with normal n̂ (from i to
-j) and g = v_i − v_j, g·n̂ > 0, disk i gets v_i' = v_i − μ_ji (1 + α) (g·n̂) n̂,
-μ_ji = m_j/(m_i + m_j), so its energy changes by
-ΔE_i = ½ m_i [μ_ji² (1 + α)² (g·n̂)² − 2 μ_ji (1 + α) (g·n̂)(v_i·n̂)].  With Maxwellians of
-temperatures T_i, T_j, g is normal with variance s_ij² = T_i/m_i + T_j/m_j per component and
-E[v_i | g] = (T_i/m_i) g / s_ij²; the collision rate of a pair is n_i n_j χ σ ∫ dn̂ Θ(g·n̂)
-(g·n̂), with ∫ cos³ = 4/3 over the half circle and ⟨g³⟩ = 3 √(π/2) s_ij³.  Together
-(dT_i/dt = −ζ_i T_i)
-
-    ζ_i = (√(2π) / T_i) Σ_j n_j χ σ μ_ji (1 + α) s_ij [2 T_i − μ_ji (1 + α) m_i s_ij²],
-
-which is Garzó & Dufty's (Phys. Rev. E 60, 5706, 1999, eq. 13 there, their
-1 − ½ μ_ji (1 + α)(θ_i + θ_j)/θ_j being 1 − μ_ji (1 + α) m_i s_ij² / (2 T_i)) at d = 2.  It
-vanishes at α = 1 with T_i = T_j and reduces to Haff's ζ = (1 − α²) n χ σ √(π T/m) for one
-species (both checked in tests/test_worktime.py, and the whole formula against a Monte Carlo
-evaluation of the collision integral).  In the homogeneous cooling state both species cool at
-one rate, ζ_light = ζ_heavy, which fixes γ = T_heavy/T_light (solved by bisection); every
-ζ_i ∝ χ n σ √T so for equal diameters γ depends on the masses, the composition and α only:
-γ = 1.1566 at α = 0.9 and 1.3412 at α = 0.8 for masses 1 and 4, half and half.  The
-Maxwellian approximation neglects the non-Gaussian parts of the distributions, which sets a
-floor to the comparison.  γ of a run is its mean over the samples taken between K_relax = 5
-(γ relaxes from 1 within ~5 collisions per disk) and K_end = 15 collisions per disk: later,
-the flow of shear modes in large boxes carries energy in proportion to mass and inflates γ.
-Measured at the full sizes: ξ = 0.9 agrees within 0.7 % (N ≥ 300, standard error 0.4–3 %);
-at ξ = 0.8 γ is 2.6–3.8 % above γ_GD for N ≥ 1000 (standard error 0.4–1.4 %), consistent at
-N ≤ 300 (standard error ≥ 1.7 %).
+Haff's law (experiment ``haff``) and the mixture's homogeneous cooling (``hcs``) are derived in
+:mod:`engine.theory.kinetic` and :mod:`engine.theory.garzo_dufty`, with what the runs measured.
 
 Seeds
 -----
@@ -148,24 +62,30 @@ against wall seconds with the knob values written at the points.
 
 from __future__ import annotations
 
-import argparse
 import copy
 import datetime as _dt
 import json
 import math
 import os
 import platform
-import sys
 import time as _time
 
 import numpy as np
 
+from ..theory import (
+    KS_MEAN,
+    enskog_frequency,
+    haff_tau,
+    haff_temperature,
+    hcs_temperature_ratio,
+    ks_uniform,
+)
+from .tables import cell, fmt
+
+
 SEED = 6000
 #: offsets of the experiments' seeds from the base seed
 SEED_OFFSETS = {"gas": 1, "mixture": 2, "energy": 3, "haff": 4, "hcs": 5, "crater": 6}
-#: ⟨√n D_n⟩ → √(π/2) ln 2 for a sample of the law itself (mean of Kolmogorov's distribution)
-KS_MEAN = math.sqrt(math.pi / 2.0) * math.log(2.0)
-
 FULL = {
     "scattering": {"n_b": [4, 8, 16, 32, 64, 128, 256, 512], "repeats": 3},
     "gas": {"n": 1000, "radius": 0.001, "members": 16,
@@ -184,7 +104,6 @@ FULL = {
                "tc": [0.0, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3], "tc_members": 16,
                "tc_point": 1e-6},
 }
-
 QUICK = {
     "scattering": {"n_b": [4, 16, 64], "repeats": 1},
     "gas": {"members": 4, "K": [0.5, 2, 5, 20], "ensemble": [1, 2, 4]},
@@ -196,101 +115,12 @@ QUICK = {
     "crater": {"members": 4, "ensemble": [2, 4], "tc": [0.0, 1e-7, 1e-6, 1e-4],
                "tc_members": 4},
 }
-
 EXPERIMENTS = tuple(FULL)
-
 U_TIME = "time unit"
 U_EN = "mass unit * (box length / time unit)^2"
 
 
-# ============================================================================= theory
-
-def henderson_g(phi):
-    """Contact value of the hard-disk pair correlation, g(σ) = (1 − 7φ/16)/(1 − φ)²
-    (Henderson 1975, from Z = (1 + φ²/8)/(1 − φ)² = 1 + 2φ g(σ))."""
-    phi = np.asarray(phi, dtype=np.float64)
-    return (1.0 - 7.0 * phi / 16.0) / (1.0 - phi) ** 2
-
-
-def enskog_frequency(n, sigma, phi, T, m=1.0):
-    """Enskog collision frequency of a disk, ω = 2 σ n g(σ) √(π T/m) (2D hard disks)."""
-    return 2.0 * sigma * n * henderson_g(phi) * np.sqrt(np.pi * np.asarray(T) / m)
-
-
-def haff_B(xi, n, sigma, phi, m=1.0):
-    """B of dT/dt = −B T^{3/2}: B = (1 − ξ²) n σ g(σ) √(π/m) (module doc)."""
-    return (1.0 - xi * xi) * n * sigma * henderson_g(phi) * math.sqrt(math.pi / m)
-
-
-def haff_tau(xi, n, sigma, phi, T0=1.0, m=1.0):
-    """Haff's time τ = 2/(B √T0), T(t) = T0/(1 + t/τ)²."""
-    return 2.0 / (haff_B(xi, n, sigma, phi, m) * math.sqrt(T0))
-
-
-def haff_temperature(t, T0, tau):
-    """Haff's law T(t) = T0/(1 + t/τ)²."""
-    return T0 / (1.0 + np.asarray(t, dtype=np.float64) / tau) ** 2
-
-
-def cooling_rates(T, m, x, alpha, n=1.0, sigma=1.0, chi=1.0):
-    """Partial cooling rates ζ_i (dT_i/dt = −ζ_i T_i) of a 2D mixture of hard disks in the
-    Maxwellian approximation, one diameter σ and contact value χ for every pair (module doc):
-    ζ_i = (√(2π)/T_i) Σ_j n x_j χ σ μ_ji (1+α) s_ij [2 T_i − μ_ji (1+α) m_i s_ij²],
-    μ_ji = m_j/(m_i + m_j), s_ij² = T_i/m_i + T_j/m_j.  T, m, x: arrays over species."""
-    T = np.asarray(T, dtype=np.float64)
-    m = np.asarray(m, dtype=np.float64)
-    x = np.asarray(x, dtype=np.float64)
-    mu = m[None, :] / (m[:, None] + m[None, :])            # mu[i, j] = μ_ji
-    s2 = T[:, None] / m[:, None] + T[None, :] / m[None, :]
-    a1 = 1.0 + alpha
-    terms = n * x[None, :] * chi * sigma * mu * a1 * np.sqrt(s2) * (
-        2.0 * T[:, None] - mu * a1 * m[:, None] * s2)
-    return math.sqrt(2.0 * math.pi) * terms.sum(axis=1) / T
-
-
-def hcs_temperature_ratio(m_light, m_heavy, x_heavy, alpha):
-    """γ = T_heavy/T_light of the homogeneous cooling state of a 2D binary mixture of equal
-    disks (Garzó & Dufty 1999, Maxwellian approximation, d = 2): the root of
-    ζ_light(γ) = ζ_heavy(γ), by bisection on log γ."""
-    m = [m_light, m_heavy]
-    x = [1.0 - x_heavy, x_heavy]
-    if alpha >= 1.0:
-        return 1.0
-
-    def f(g):
-        z = cooling_rates([1.0, g], m, x, alpha)
-        return z[0] - z[1]
-
-    lo, hi = 1e-6, 1e6
-    flo = f(lo)
-    if flo * f(hi) > 0:
-        raise ValueError("no homogeneous cooling state in (1e-6, 1e6)")
-    for _ in range(200):
-        mid = math.sqrt(lo * hi)
-        fm = f(mid)
-        if fm == 0.0:
-            return mid
-        if (fm > 0) == (flo > 0):
-            lo, flo = mid, fm
-        else:
-            hi = mid
-        if hi / lo - 1.0 < 1e-15:
-            break
-    return math.sqrt(lo * hi)
-
-
-def ks_uniform(u):
-    """Kolmogorov–Smirnov distance of a sample u (already put through the law's CDF) to the
-    uniform law on [0, 1]: D = max_i max(i/n − u_(i), u_(i) − (i−1)/n)."""
-    u = np.sort(np.asarray(u, dtype=np.float64).reshape(-1))
-    n = u.size
-    i = np.arange(1, n + 1)
-    return float(max(np.max(i / n - u), np.max(u - (i - 1) / n)))
-
-
-# ============================================================================= helpers
-
-def _sizes(quick=False, overrides=None) -> dict:
+def resolve_sizes(quick=False, overrides=None) -> dict:
     s = copy.deepcopy(FULL)
     if quick:
         for k, v in QUICK.items():
@@ -308,7 +138,7 @@ def _sizes(quick=False, overrides=None) -> dict:
 
 
 def _member_seed(seed, member):
-    from .scenes import member_seed
+    from ..scenes import member_seed
     return member_seed(seed, member)
 
 
@@ -320,7 +150,7 @@ class _Clock:
         self.setup = 0.0
 
     def run(self, state, **kw):
-        from . import run
+        from .. import run
         t0 = _time.perf_counter()
         res = run(state, progress=False, **kw)
         self.seconds += _time.perf_counter() - t0
@@ -352,16 +182,14 @@ def _row(experiment, knob, value, measure, error, wall, sem=float("nan")):
             "error": float(error), "sem": float(sem), "wall": float(wall)}
 
 
-# ============================================================================= experiments
-
 def exp_scattering(sz, seed):
     """θ(b) of the seed's §3.1 (r1 = 0.1, m1 = 1e6 at rest; r2 = 0.001, m2 = 1 at v = (1, 0))
     for n_b impact parameters b_k = 1.2 R12 (k + ½)/n_b (never exactly R12 for n_b a power of
     two); errors against the two-body law and the m1 → ∞ law, and the RMS error of the
     piecewise-linear θ(b) through the samples on a fine grid (the figure's curve; its max is
     set by where the samples fall about the grazing kink at b = R12, so RMS is reported)."""
-    from . import analysis as A
-    from . import scenes
+    from .. import theory as A
+    from .. import scenes
 
     n_bs = [int(v) for v in sz["n_b"]]
     rep = int(sz["repeats"])
@@ -418,7 +246,7 @@ def _speed_members(sz, seed, mass_ratio, clock):
     """Members of the seed's gas (§3.2) or mixture (§3.3) start, each run along one trajectory
     through the checkpoints K; returns per checkpoint and member the speeds (with the CDF
     values u = F(v; m, kT)), species, and the cumulative seconds."""
-    from . import configs
+    from .. import packing
 
     n, r = int(sz["n"]), float(sz["radius"])
     Ks = [float(k) for k in sz["K"]]
@@ -431,7 +259,7 @@ def _speed_members(sz, seed, mass_ratio, clock):
     reasons = set()
     for k in range(M):
         t0 = _time.perf_counter()
-        st, _ = configs.make_packing(n, None, None, "rsa", _member_seed(seed, k),
+        st, _ = packing.make_packing(n, None, None, "rsa", _member_seed(seed, k),
                                      radii=np.full(n, r), mass=1.0, mass_ratio=mass_ratio,
                                      fraction_heavy=0.5, velocities="speed", v0=1.0)
         clock.setup += _time.perf_counter() - t0
@@ -542,7 +370,7 @@ def exp_mixture(sz, seed):
     rows += [_row("mixture", f"members (K={Ks[-1]:g})", m, "KS distance (max of species)",
                   ks_m[j].max(), wall_m[j]) for j, m in enumerate(ens)]
     E = "mixture"
-    from .scenes import _species_coord
+    from ..scenes.provenance import species_coord
     data = {
         "mix_ks": _var(("mix_K", "species"), ks, "1",
                        "KS distance of the species' pooled speeds to its 2D Maxwell-Boltzmann "
@@ -561,7 +389,7 @@ def exp_mixture(sz, seed):
     }
     coords = {"mix_K": _coord("mix_K", Ks, "1", "pair collisions per disk"),
               "mix_members": _coord("mix_members", ens, "1", "ensemble members"),
-              "species": _species_coord()}
+              "species": species_coord()}
     attrs = {"mix_stop_reasons": ",".join(sorted(reasons)), "mix_setup_seconds": clock.setup}
     return data, coords, rows, attrs
 
@@ -570,12 +398,12 @@ def exp_energy(sz, seed):
     """|E/E0 − 1| at ξ = 1 along one trajectory of a 1:4 mixture (half heavy, speed 1 in random
     directions, walls, φ = ``phi``: denser than the seed's gas so that 10⁷ collisions fit in
     the budget), at cumulative pair-collision counts ``collisions``."""
-    from . import configs
+    from .. import packing
 
     clock = _Clock()
     n = int(sz["n"])
     t0 = _time.perf_counter()
-    st, _ = configs.make_packing(n, float(sz["phi"]), None, "rsa", _member_seed(seed, 0),
+    st, _ = packing.make_packing(n, float(sz["phi"]), None, "rsa", _member_seed(seed, 0),
                                  mass_ratio=float(sz["mass_ratio"]), fraction_heavy=0.5,
                                  velocities="speed", v0=1.0)
     clock.setup += _time.perf_counter() - t0
@@ -612,10 +440,10 @@ def exp_energy(sz, seed):
 def _cooling_start(N, phi, seed_used, clock, equilibrate, mass_ratio=1.0):
     """N disks (RSA at φ, periodic unit box, Maxwellian), relaxed elastically for
     ``equilibrate`` collisions per disk, mean velocity removed, E/N = 1."""
-    from . import configs
+    from .. import packing
 
     t0 = _time.perf_counter()
-    st, _ = configs.make_packing(N, phi, None, "rsa", seed_used, velocities="maxwell", kT=1.0,
+    st, _ = packing.make_packing(N, phi, None, "rsa", seed_used, velocities="maxwell", kT=1.0,
                                  mass_ratio=mass_ratio, fraction_heavy=0.5)
     clock.setup += _time.perf_counter() - t0
     st = st.replace(boundary="periodic")
@@ -849,7 +677,7 @@ def exp_crater(sz, seed, bed_cache):
     of the energy is left): the standard error of the mean crater size against the number of
     members (at t_c = ``tc_point``), and the crater size against t_c (paired with the same
     beds; the shift is against the smallest positive t_c)."""
-    from . import configs, scenes
+    from .. import packing, scenes
 
     M = int(sz["members"])
     Mt = min(int(sz["tc_members"]), M)
@@ -859,7 +687,7 @@ def exp_crater(sz, seed, bed_cache):
         tcs = sorted(set(tcs) | {tpoint})
     t0 = _time.perf_counter()
     for k in range(M):
-        configs.crater_bed(1000, scenes.member_seed(seed, k), root=bed_cache)
+        packing.crater_bed(1000, scenes.member_seed(seed, k), root=bed_cache)
     setup = _time.perf_counter() - t0
 
     def point(tc, k):
@@ -927,13 +755,11 @@ def exp_crater(sz, seed, bed_cache):
     return data, coords, rows, attrs
 
 
-# ============================================================================= report
-
 def _warm():
     """Compile (or load) every kernel the report uses, so no timing includes compilation."""
-    from . import configs, make_state, run
+    from .. import make_state, packing, run
 
-    st, _ = configs.make_packing(60, 0.3, None, "rsa", 0, velocities="speed", v0=1.0)
+    st, _ = packing.make_packing(60, 0.3, None, "rsa", 0, velocities="speed", v0=1.0)
     run(st, until_mean_collisions=2, progress=False)
     run(st, xi=0.5, tc=1e-4, until_mean_collisions=2, progress=False)
     run(st.replace(boundary="periodic"), xi=0.9, tc=1e-6, until_mean_collisions=2,
@@ -947,10 +773,10 @@ def build(quick=False, sizes=None, seed=SEED, bed_cache="results/packings",
           experiments=None, log=None):
     """Run the experiments; return (Dataset, rows of the table)."""
     import xarray as xr
-    from . import __version__, source_hash
-    from .scenes import git_commit
+    from .. import __version__, source_hash
+    from ..scenes import git_commit
 
-    sz = _sizes(quick, sizes)
+    sz = resolve_sizes(quick, sizes)
     todo = list(EXPERIMENTS if experiments is None else experiments)
     load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
     t_all = _time.perf_counter()
@@ -958,7 +784,7 @@ def build(quick=False, sizes=None, seed=SEED, bed_cache="results/packings",
     seeds = {e: int(seed) + SEED_OFFSETS.get(e, 0) for e in EXPERIMENTS}
     data, coords, rows = {}, {}, []
     attrs = {"title": "error against run time (work-precision) of the hard-disk experiments",
-             "source": "engine.worktime", "Conventions": "CF-1.8",
+             "source": "engine.reports.worktime", "Conventions": "CF-1.8",
              "quick": int(bool(quick)), "sizes": json.dumps({e: sz[e] for e in todo}),
              "experiments": ",".join(todo), "seed": int(seed),
              "engine_version": __version__, "engine_source_hash": source_hash(),
@@ -966,7 +792,7 @@ def build(quick=False, sizes=None, seed=SEED, bed_cache="results/packings",
              "cpu_count": os.cpu_count() or 0, "python_version": platform.python_version(),
              "numpy_version": np.__version__, "platform": platform.platform(),
              "wall_seconds_definition": "perf_counter around the engine calls, compilation "
-             "and random starts excluded (see engine/worktime.py)"}
+             "and random starts excluded (see engine/reports/worktime.py)"}
     for e in EXPERIMENTS:
         attrs[f"seed_{e}"] = seeds[e]
     for e in todo:
@@ -1001,21 +827,6 @@ def build(quick=False, sizes=None, seed=SEED, bed_cache="results/packings",
     return ds, rows
 
 
-def _fmt(v) -> str:
-    if v is None or (isinstance(v, float) and not math.isfinite(v)):
-        return "-"
-    if isinstance(v, (int, np.integer)):
-        return str(int(v))
-    if v == 0:
-        return "0"
-    return f"{v:.3g}"
-
-
-def _cell(text) -> str:
-    """Text for a markdown table cell (a literal | would end the cell)."""
-    return str(text).replace("|", "\\|")
-
-
 def markdown(ds, rows) -> str:
     a = ds.attrs
     lines = ["# Error against run time", "",
@@ -1028,12 +839,12 @@ def markdown(ds, rows) -> str:
              "Wall seconds: perf_counter around the engine calls (compilation and random "
              "starts excluded); where a knob value continues a trajectory (K, collisions) the "
              "seconds are those spent up to it.  ± is the standard error over members where "
-             "there is one.  See engine/worktime.py for every definition.", "",
+             "there is one.  See engine/reports/worktime.py for every definition.", "",
              "| experiment | knob | value | error measure | error | ± | wall s |",
              "|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['experiment']} | {r['knob']} | {_fmt(r['value'])} | "
-                     f"{_cell(r['measure'])} | {_fmt(r['error'])} | {_fmt(r['sem'])} | "
+        lines.append(f"| {r['experiment']} | {r['knob']} | {fmt(r['value'])} | "
+                     f"{cell(r['measure'])} | {fmt(r['error'])} | {fmt(r['sem'])} | "
                      f"{r['wall']:.3g} |")
     notes = []
     if "scat_mass_ratio_floor" in a:
@@ -1068,217 +879,13 @@ def markdown(ds, rows) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _panel(ax, x, y, labels, label=None, fmt="o-", **kw):
-    x = np.asarray(x, dtype=np.float64)
-    y = np.asarray(y, dtype=np.float64)
-    tiny = 1e-17
-    yy = np.where(y > 0, y, tiny)
-    ok = np.isfinite(x) & np.isfinite(y) & (x > 0)
-    ax.plot(x[ok], yy[ok], fmt, label=label, ms=3, lw=1, **kw)
-    for xi, yi, lab, o in zip(x, yy, labels, ok):
-        if o:
-            ax.annotate(lab, (xi, yi), textcoords="offset points", xytext=(3, 3), fontsize=6)
-
-
-def figure(ds, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.ticker import NullFormatter
-
-    panels = []
-
-    if "scat_wall_seconds" in ds:
-        def p_scat(ax):
-            w = ds.scat_wall_seconds.values
-            lab = [f"{int(v)}" for v in ds.scat_n_b.values]
-            _panel(ax, w, ds.scat_max_error_two_body.values, lab, "max |θ−θ_2body|")
-            _panel(ax, w, ds.scat_rms_error_two_body.values, [""] * len(w), "RMS |θ−θ_2body|",
-                   "s--")
-            _panel(ax, w, ds.scat_max_error_exact.values, [""] * len(w), "max |θ−θ_exact|",
-                   "^-")
-            _panel(ax, w, ds.scat_curve_error.values, lab, "RMS of θ(b) curve (interp.)",
-                   "d-")
-            ax.axhline(ds.attrs["scat_mass_ratio_floor"], color="grey", lw=0.5, ls=":")
-            ax.set_title("scattering (knob: number of b)", fontsize=8)
-            ax.set_ylabel("angle error (rad)")
-        panels.append(p_scat)
-
-    if "gas_ks" in ds:
-        def p_gas(ax):
-            _panel(ax, ds.gas_wall_seconds.values, ds.gas_ks.values,
-                   [f"K={v:g}" for v in ds.gas_K.values], "vs K")
-            ax.axhline(float(ds.gas_ks_floor[0]), color="grey", lw=0.5, ls=":")
-            _panel(ax, ds.gas_wall_seconds_ensemble.values, ds.gas_ks_ensemble.values,
-                   [f"M={v}" for v in ds.gas_members.values], "vs members", "s-")
-            _panel(ax, ds.gas_wall_seconds_ensemble.values, ds.gas_ks_ensemble_floor.values,
-                   [""] * ds.sizes["gas_members"], "floor 0.87/√n", "k:")
-            ax.set_title("gas: KS to 2D Maxwell–Boltzmann", fontsize=8)
-            ax.set_ylabel("KS distance")
-        panels.append(p_gas)
-
-    if "mix_ks" in ds:
-        def p_mix(ax):
-            w = ds.mix_wall_seconds.values
-            lab = [f"K={v:g}" for v in ds.mix_K.values]
-            _panel(ax, w, ds.mix_ks.values[:, 0], lab, "KS light")
-            _panel(ax, w, ds.mix_ks.values[:, 1], [""] * len(w), "KS heavy", "s-")
-            _panel(ax, w, ds.mix_energy_ratio_error.values, [""] * len(w),
-                   "|E_l/E_h − 1|", "^-")
-            _panel(ax, w, ds.mix_energy_ratio_sem.values, [""] * len(w), "s.e. of E_l/E_h",
-                   "k:")
-            ax.set_title("mixture 1:4 (knob: K)", fontsize=8)
-            ax.set_ylabel("KS distance / ratio error")
-        panels.append(p_mix)
-
-        def p_mix_m(ax):
-            w = ds.mix_wall_seconds_ensemble.values
-            lab = [f"M={v}" for v in ds.mix_members.values]
-            _panel(ax, w, ds.mix_ks_ensemble.values[:, 0], lab, "KS light")
-            _panel(ax, w, ds.mix_ks_ensemble.values[:, 1], [""] * len(w), "KS heavy", "s-")
-            ax.set_title(f"mixture at K={float(ds.mix_K[-1]):g} (knob: members)", fontsize=8)
-            ax.set_ylabel("KS distance")
-        panels.append(p_mix_m)
-
-    if "energy_rel_error" in ds:
-        def p_energy(ax):
-            _panel(ax, ds.energy_wall_seconds.values, ds.energy_rel_error.values,
-                   [f"{v:.0e}" for v in ds.energy_collisions.values], "|E/E0 − 1|")
-            c = ds.energy_collisions.values.astype(float)
-            ax.plot(ds.energy_wall_seconds.values, 2.2e-16 * np.sqrt(c), "k:", lw=0.8,
-                    label="ε √collisions")
-            ax.plot(ds.energy_wall_seconds.values, 2.2e-16 * c, "k--", lw=0.8,
-                    label="ε × collisions")
-            ax.set_title("energy at ξ = 1 (knob: collisions)", fontsize=8)
-            ax.set_ylabel("relative energy error")
-        panels.append(p_energy)
-
-    if "haff_deviation_few" in ds:
-        for a_, xi in enumerate(ds.haff_xi.values):
-            def p_haff(ax, a_=a_, xi=xi):
-                w = ds.haff_wall_seconds.values[a_]
-                lab = [f"N={v}" for v in ds.haff_N.values]
-                tf = json.loads(ds.attrs["sizes"])["haff"]
-                _panel(ax, w, ds.haff_deviation_few.values[a_], lab,
-                       f"t ≤ {tf['t_few']:g}τ")
-                _panel(ax, w, ds.haff_deviation_all.values[a_], [""] * len(w),
-                       f"t ≤ {tf['t_max']:g}τ", "s-")
-                _panel(ax, w, ds.haff_noise.values[a_], [""] * len(w), "s.e.", "k:")
-                ax.set_title(f"Haff's law, ξ = {xi:g} (knob: N)", fontsize=8)
-                ax.set_ylabel("max |T/T_Haff − 1|")
-            panels.append(p_haff)
-
-    if "haff_phi_scan_deviation" in ds:
-        def p_haff_phi(ax):
-            w = ds.haff_phi_scan_wall_seconds.values
-            _panel(ax, w, ds.haff_phi_scan_deviation.values,
-                   [f"φ={v:g}" for v in ds.haff_phi.values], "max |T/T_Haff − 1|")
-            _panel(ax, w, ds.haff_phi_scan_noise.values, [""] * len(w), "s.e.", "k:")
-            _panel(ax, w, np.abs(ds.haff_omega_ratio.values - 1.0), [""] * len(w),
-                   "control ξ=1: |ω/ω_Enskog − 1|", "x--")
-            ax.set_title(f"Haff, ξ = {ds.attrs['haff_phi_scan_xi']:g}, N = "
-                         f"{ds.attrs['haff_phi_scan_N']} (knob: φ)", fontsize=8)
-            ax.set_ylabel(f"max |T/T_Haff − 1|, t ≤ {float(ds.haff_t_few[-1]):g}τ")
-        panels.append(p_haff_phi)
-
-    if "hcs_rel_error" in ds:
-        def p_hcs(ax):
-            for a_, xi in enumerate(ds.hcs_xi.values):
-                w = ds.hcs_wall_seconds.values[a_]
-                _panel(ax, w, ds.hcs_rel_error.values[a_], [f"N={v}" for v in ds.hcs_N.values],
-                       f"ξ = {xi:g}", ["o-", "s-", "^-"][a_ % 3])
-                _panel(ax, w, ds.hcs_gamma_sem.values[a_] / ds.hcs_gamma_theory.values[a_],
-                       [""] * len(w), f"s.e. ξ = {xi:g}", "k:")
-            ax.set_title("mixture HCS T_h/T_l vs Garzó–Dufty (knob: N)", fontsize=8)
-            ax.set_ylabel("|γ/γ_GD − 1|")
-        panels.append(p_hcs)
-
-    if "crater_sem" in ds:
-        def p_crater(ax):
-            _panel(ax, ds.crater_wall_seconds.values, ds.crater_sem.values,
-                   [f"M={v}" for v in ds.crater_members.values], "s.e. of size")
-            ax.set_title("crater size (knob: members)", fontsize=8)
-            ax.set_ylabel("standard error")
-        panels.append(p_crater)
-
-        def p_crater_tc(ax):
-            _panel(ax, ds.crater_tc_wall_seconds.values, ds.crater_tc_shift.values,
-                   [f"{v:g}" for v in ds.crater_tc.values], "|Δ size|", "o")
-            _panel(ax, ds.crater_tc_wall_seconds.values, ds.crater_tc_shift_sem.values,
-                   [""] * ds.sizes["crater_tc"], "s.e.", "kx")
-            ax.set_title(f"crater: size vs t_c (ref {ds.attrs['crater_tc_reference']:g})",
-                         fontsize=8)
-            ax.set_ylabel("|size − size(ref)|")
-        panels.append(p_crater_tc)
-
-    ncol = 4
-    nrow = max(1, math.ceil(len(panels) / ncol))
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.3 * nrow), squeeze=False)
-    for ax in axes.flat[len(panels):]:
-        ax.set_visible(False)
-    for p, ax in zip(panels, axes.flat):
-        p(ax)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.xaxis.set_minor_formatter(NullFormatter())
-        ax.set_xlabel("wall seconds")
-        ax.tick_params(labelsize=7)
-        ax.grid(True, which="major", lw=0.3, alpha=0.5)
-        ax.legend(fontsize=6, loc="best")
-    fig.suptitle("Error against run time" + (" (quick sizes)" if ds.attrs["quick"] else ""),
-                 fontsize=10)
-    fig.tight_layout()
-    from .io import atomic_path
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-
-
 def write(ds, rows, out_nc=None, out_md=None, out_png=None):
-    from .io import to_netcdf, write_text
+    from ..io import to_netcdf, write_text
     if out_nc:
         to_netcdf(ds, out_nc)
     if out_md:
         write_text(out_md, markdown(ds, rows))
     if out_png:
-        figure(ds, out_png)
+        from .figures import worktime_figure
 
-
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m engine.worktime",
-                                description="Error against run time of the experiments "
-                                "(work-precision report).")
-    p.add_argument("--out-nc", help="netCDF file to write")
-    p.add_argument("--out-md", help="markdown table to write")
-    p.add_argument("--out-png", help="figure to write")
-    p.add_argument("--quick", action="store_true", help="small sizes (tests, CI; ~30 s)")
-    p.add_argument("--sizes", default=None, metavar="JSON",
-                   help='overrides of the sizes, e.g. \'{"gas": {"members": 8}}\'')
-    p.add_argument("--seed", type=int, default=SEED, help=f"base seed (default {SEED})")
-    p.add_argument("--bed-cache", default="results/packings",
-                   help="folder of the cached crater beds (default results/packings)")
-    p.add_argument("--experiments", default=None,
-                   help="comma-separated subset of " + ",".join(EXPERIMENTS))
-    a = p.parse_args(argv)
-    try:
-        sizes = json.loads(a.sizes) if a.sizes else None
-        exps = None if not a.experiments else [e for e in a.experiments.split(",") if e]
-        for e in exps or []:
-            if e not in EXPERIMENTS:
-                raise ValueError(f"unknown experiment {e!r}; known: {', '.join(EXPERIMENTS)}")
-        _sizes(a.quick, sizes)
-    except ValueError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-
-    def log(msg):
-        print(msg, flush=True)
-
-    ds, rows = build(a.quick, sizes, a.seed, a.bed_cache, exps, log=log)
-    write(ds, rows, a.out_nc, a.out_md, a.out_png)
-    print(f"done in {ds.attrs['total_seconds']:.1f} s")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+        worktime_figure(ds, out_png)

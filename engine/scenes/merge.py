@@ -3,7 +3,7 @@
 Every scene file records each parameter as a global attribute (engine.scenes), so a file's
 place in a sweep is read from the file itself, never from its name::
 
-    from engine.merge import merge_members, merge_sweep, write_merged
+    from engine.scenes.merge import merge_members, merge_sweep, write_merged
     ds = merge_members(paths)                                # speed(member, particle)
     ds = merge_sweep(paths, ["mass_ratio", "radius_ratio", "xi", "member"])
     #   crater_size(mass_ratio, radius_ratio, xi, member), x(..., particle), ...
@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
+from ..errors import InputError
 
 
 def _load(paths):
@@ -208,7 +208,7 @@ def write_merged(paths, out, dims=None):
     """Merge ``paths`` (along ``dims``; default ``["member"]``) and write the result to
     ``out`` atomically; return the merged Dataset.  For Snakemake scripts:
     ``write_merged(snakemake.input, snakemake.output[0], dims=snakemake.params.dims)``."""
-    from .io import to_netcdf
+    from ..io import to_netcdf
 
     ds = merge_sweep(list(paths), ["member"] if dims is None else list(dims))
     to_netcdf(ds, out)

@@ -1,54 +1,25 @@
-"""Stiff and extreme cases for the event engine, each against an independent answer.
-
-Every case is a function returning a :class:`Record`: what it checks (one line), the worst
-violation found with its threshold, the events, pair collisions and wall-clock seconds of its
-runs, and whether it passed.  A case usually measures several quantities (an angle, the energy,
-the momentum, an overlap depth, ...), each with its own threshold; the record reports the one
-closest to (or furthest past) its threshold, and lists all of them in ``details``.
-
-The independent answers are closed forms (two-body lab-frame scattering, 1D exchange of
-velocities, reflection laws), exact rational arithmetic (three disks on a line, see
-:func:`_row_exact`), 50-digit decimal arithmetic (a light disk squeezed between a wall and a
-heavy one, :func:`_piston_exact`), symmetry (power-of-two rescaled speeds must agree bitwise),
-or invariants (energy, momentum, no overlap at sampled states).
-
-Round-off thresholds are stated in units of ε = 2⁻⁵² where the answer is known to the last
-bits; where errors may add up over K collisions of the same pair (the piston) the threshold
-is K·ε.
-
-Command line (for the pipeline)::
-
-    python -m engine.stability --out-md results/reports/stability.md \
-        --out-nc results/reports/stability.nc [--quick] [--cases a,b,...]
-
-``quick`` shrinks the long cases (the 10⁷-collision drift to 10⁶, the dense beds to 3·10⁵
-collisions, the plough and radius-ratio runs to a quarter of their time, and skips the
-50-digit reference of the 10¹² piston) so that a test run stays short.
+"""The cases of the stability suite (see :mod:`engine.reports.stability`): each a function
+returning a :class:`Record`, against an independent answer.
 """
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import math
-import sys
 import time as _time
 from fractions import Fraction
 
 import numpy as np
 
-from . import make_state, run
-from .grid import first_overlap
-from .io import to_netcdf, write_text
+from .. import make_state, run
+from ..cells import first_overlap, near_pairs, overlap_depth
+from ..tolerances import OVERLAP_TOL
+
 
 EPS = float(np.finfo(np.float64).eps)
-#: overlap (in units of σ) that a sampled state may show; the state validation tolerance
-OVERLAP_TOL = 1e-10
 #: relative energy drift allowed in elastic runs
 DRIFT_TOL = 1e-10
 
-
-# =============================================================================== records
 
 @dataclasses.dataclass
 class Record:
@@ -130,46 +101,15 @@ class _Case:
                       self.pp, self.seconds, passed, ",".join(reasons), details)
 
 
-# =============================================================================== helpers
-
 def max_overlap(state) -> float:
-    """Largest overlap depth (σ − d)/σ over all pairs of a state (0 if none overlap)."""
-    from scipy.spatial import cKDTree
-
+    """Largest overlap depth (σ − d)/σ over all pairs of a state (0 if none overlap); the pairs
+    come from :func:`engine.cells.near_pairs`."""
     x, y, r = state.x, state.y, state.radius
     W, H = state.box_width, state.box_height
-    periodic = state.periodic
-    big = r > 2.0 * np.median(r)
-    small = np.flatnonzero(~big)
-    worst = 0.0
-    if small.size > 1:
-        pts = np.column_stack([x[small], y[small]])
-        if periodic:
-            pts = np.mod(pts, [W, H])
-            pts[pts[:, 0] >= W, 0] = 0.0
-            pts[pts[:, 1] >= H, 1] = 0.0
-            tree = cKDTree(pts, boxsize=[W, H])
-        else:
-            tree = cKDTree(pts)
-        pairs = tree.query_pairs(2.0 * r[small].max(), output_type="ndarray")
-        if pairs.size:
-            i, j = small[pairs[:, 0]], small[pairs[:, 1]]
-            worst = max(worst, float(_depth(x, y, r, i, j, W, H, periodic).max()))
-    for i in np.flatnonzero(big):
-        j = np.delete(np.arange(x.size), i)
-        worst = max(worst, float(_depth(x, y, r, np.full(j.size, i), j, W, H,
-                                        periodic).max()))
-    return max(worst, 0.0)
-
-
-def _depth(x, y, r, i, j, W, H, periodic):
-    dx = x[j] - x[i]
-    dy = y[j] - y[i]
-    if periodic:
-        dx -= W * np.round(dx / W)
-        dy -= H * np.round(dy / H)
-    s = r[i] + r[j]
-    return (s - np.hypot(dx, dy)) / s
+    i, j = near_pairs(x, y, r, (0.0, W, 0.0, H), state.periodic, ratio=1.0 + 1e-9)
+    if i.size == 0:
+        return 0.0
+    return max(float(overlap_depth(x, y, r, i, j, W, H, state.periodic).max()), 0.0)
 
 
 def _overlap_checker(worst: list):
@@ -245,8 +185,6 @@ def _collision_rate(state, pairs=20_000, **kw):
     res = run(state, until_pp_collisions=pairs, progress=False, **kw)
     return res.pp_collisions / max(res.state.time - state.time, 1e-300)
 
-
-# =============================================================================== scattering
 
 def _scatter(b_frac, m_light, m_heavy, r_heavy=0.1, r_light=0.001, exact_b=None):
     """A light disk moving at +1 along x, offset b, onto a heavy disk at rest (open box)."""
@@ -495,8 +433,6 @@ def case_piston(quick=False):
     return c.record()
 
 
-# =============================================================================== grazing, head-on
-
 def case_grazing_1e12(quick=False):
     c = _Case("grazing_b=R(1-1e-12)",
               "b/R12 = 1 - 1e-12, mass ratios 1, 1e6, 1e12: θ and recoil match two-body law")
@@ -555,8 +491,6 @@ def case_head_on(quick=False):
     c.le("max relative error of the 1D final velocities", worst_v, 4 * EPS)
     return c.record()
 
-
-# =============================================================================== contact starts
 
 def _contact_pairs(sign):
     """Equal disks (r = 0.05) at distance σ (exactly, ±1 ulp, and along oblique lines),
@@ -798,8 +732,6 @@ def case_simultaneous(quick=False):
     return c.record()
 
 
-# =============================================================================== dense bed
-
 def case_dense_bed(quick=False):
     pairs = 300_000 if quick else 1_000_000
     c = _Case("dense_bed_phi0.80",
@@ -824,8 +756,6 @@ def case_dense_bed(quick=False):
     c.le("|E - E0|/E0", worst_e, DRIFT_TOL)
     return c.record()
 
-
-# =============================================================================== collapse
 
 def _collapse_bed():
     return triangular_bed(0.80, 24, 28, seed=5)
@@ -959,8 +889,6 @@ def _row_case(xi, name):
     return case
 
 
-# =============================================================================== speeds
-
 def _small_gas(speed):
     st = triangular_bed(0.3, 8, 9, seed=31, boundary="walls")
     return st.replace(vx=st.vx * speed, vy=st.vy * speed)
@@ -998,8 +926,6 @@ def _speed_case(speed, name):
     case.__name__ = "case_" + name
     return case
 
-
-# =============================================================================== ξ = 0
 
 def case_xi_zero_pair(quick=False):
     c = _Case("xi_zero_pair",
@@ -1103,8 +1029,6 @@ def case_cue_row(quick=False):
     return c.record()
 
 
-# =============================================================================== drift
-
 def case_energy_drift(quick=False):
     pairs = 1_000_000 if quick else 10_000_000
     c = _Case("energy_drift_1e7",
@@ -1116,8 +1040,6 @@ def case_energy_drift(quick=False):
     c.le("overlap depth/σ at the end", max_overlap(res.state), OVERLAP_TOL)
     return c.record()
 
-
-# =============================================================================== suite
 
 #: the suite, in order: name → case function (the record takes its name from here)
 CASES = {
@@ -1151,114 +1073,3 @@ CASES = {
     "cue_row": case_cue_row,
     "energy_drift_1e7": case_energy_drift,
 }
-
-
-def run_suite(names=None, quick=False, verbose=False) -> list[Record]:
-    """Run the named cases (all by default) and return their records, in suite order."""
-    names = list(CASES) if names is None else list(names)
-    unknown = [n for n in names if n not in CASES]
-    if unknown:
-        raise KeyError(f"unknown stability case(s): {', '.join(unknown)}")
-    out = []
-    for name in names:
-        t = _time.perf_counter()
-        rec = dataclasses.replace(CASES[name](quick=quick), name=name)
-        out.append(rec)
-        if verbose:
-            sys.stderr.write(f"{'PASS' if rec.passed else 'FAIL'}  {rec.name:36s} "
-                             f"{rec.worst:.3g} (≤ {rec.threshold:.3g})  "
-                             f"{_time.perf_counter() - t:.1f} s\n")
-    return out
-
-
-def _fmt(v) -> str:
-    if isinstance(v, float):
-        if v == 0.0:
-            return "0"
-        if math.isinf(v):
-            return "inf"
-        return f"{v:.3g}"
-    return str(v)
-
-
-def _cell(text) -> str:
-    """Text for a markdown table cell: pipes escaped, no line breaks."""
-    return str(text).replace("|", "\\|").replace("\n", " ")
-
-
-def markdown(records) -> str:
-    """The records as a markdown table, then each case's measured quantities."""
-    lines = ["| case | checks | worst | threshold | of | events | pp collisions | wall s | "
-             "stop | passed |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
-    for r in records:
-        lines.append(
-            f"| {_cell(r.name)} | {_cell(r.checks)} | {_fmt(r.worst)} | {_fmt(r.threshold)} | "
-            f"{_cell(r.metric)} | {r.events} | {r.pp_collisions} | {r.wall_seconds:.2f} | "
-            f"{_cell(r.stop_reason)} | "
-            f"{'yes' if r.passed else '**NO**'} |")
-    n_pass = sum(r.passed for r in records)
-    lines += ["", f"{n_pass} of {len(records)} cases passed.", "", "## Details", ""]
-    for r in records:
-        lines.append(f"- **{r.name}**: {r.details}")
-    return "\n".join(lines) + "\n"
-
-
-def write_markdown(records, path) -> None:
-    text = "# Engine stability suite\n\n" + markdown(records)
-    write_text(path, text)
-
-
-def to_dataset(records):
-    import xarray as xr
-
-    cols = {f.name: [getattr(r, f.name) for r in records]
-            for f in dataclasses.fields(Record)}
-    data = {}
-    for k, v in cols.items():
-        if k == "name":
-            continue
-        if k == "passed":
-            arr = np.array(v, dtype=np.int8)
-        elif k in ("events", "pp_collisions"):
-            arr = np.array(v, dtype=np.int64)
-        elif k in ("worst", "threshold", "wall_seconds"):
-            arr = np.array(v, dtype=np.float64)
-        else:
-            arr = np.array(v, dtype=object)
-        data[k] = ("case", arr)
-    ds = xr.Dataset(data, coords={"case": np.array(cols["name"], dtype=object)})
-    ds["passed"].attrs["meaning"] = "1 passed, 0 failed"
-    ds["worst"].attrs["meaning"] = "worst measured violation (of the quantity named in metric)"
-    ds["threshold"].attrs["meaning"] = "largest value of worst that passes"
-    ds.attrs["title"] = "engine stability suite"
-    ds.attrs["cases_passed"] = int(sum(r.passed for r in records))
-    ds.attrs["cases"] = len(records)
-    return ds
-
-
-def write_netcdf(records, path) -> None:
-    to_netcdf(to_dataset(records), path)
-
-
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m engine.stability",
-                                description="run the engine's stiff and extreme cases")
-    p.add_argument("--out-md", help="markdown table to write")
-    p.add_argument("--out-nc", help="netCDF file (dimension case) to write")
-    p.add_argument("--quick", action="store_true", help="shrink the long cases")
-    p.add_argument("--cases", help="comma-separated case names (default: all)")
-    a = p.parse_args(argv)
-    names = a.cases.split(",") if a.cases else None
-    recs = run_suite(names, quick=a.quick, verbose=True)
-    if a.out_md:
-        write_markdown(recs, a.out_md)
-    if a.out_nc:
-        write_netcdf(recs, a.out_nc)
-    if not (a.out_md or a.out_nc):
-        sys.stdout.write(markdown(recs))
-    return 0 if all(r.passed for r in recs) else 1
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,4 +1,4 @@
-"""Tests of engine.analysis against exact values: the 2D Maxwell–Boltzmann law, the KS
+"""Tests of engine.theory against exact values: the 2D Maxwell–Boltzmann law, the KS
 distance, the scattering laws, the crater size, the per-species means."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from engine import analysis as A
+from engine import theory as A
 
 
 def _integrate(f, a, b, n=400_001):

@@ -1,4 +1,4 @@
-"""Tests of engine.configs: packings, velocities, species, the crater start, the cache, the CLI.
+"""Tests of engine.packing: packings, velocities, species, the crater start, the cache, the CLI.
 
 Geometry is checked independently of the module's own grid check: every pair by brute force
 (O(N²) in numpy) on systems of a few hundred to a thousand disks.
@@ -14,7 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine import __version__, configs, read_state, write_state
+from engine import __version__, packing, read_state, write_state
+from engine.packing import cache as packing_cache
+from engine.packing.cache import read_attrs
 from engine.errors import InputError
 
 
@@ -55,7 +57,7 @@ def array_bytes(st):
     (300, 0.3, (0.5, 2.0, 0.0, 1.0), {"box": (2.0, 1.0)}),
 ])
 def test_rsa_packing_valid(n, phi, region, opts):
-    st, attrs = configs.make_packing(n, phi, region, "rsa", 3, **opts)
+    st, attrs = packing.make_packing(n, phi, region, "rsa", 3, **opts)
     assert st.n == n and attrs["method"] == "rsa"
     assert_valid(st, region, phi, opts.get("box", (1.0, 1.0)))
     if "size_ratio" in opts:
@@ -66,7 +68,7 @@ def test_rsa_packing_valid(n, phi, region, opts):
 
 def test_rsa_any_radii():
     radii = np.random.default_rng(5).uniform(0.5, 1.5, 300)
-    st, _ = configs.make_packing(None, 0.35, (0.0, 1.0, 0.0, 1.0), "rsa", 1, radii=radii)
+    st, _ = packing.make_packing(None, 0.35, (0.0, 1.0, 0.0, 1.0), "rsa", 1, radii=radii)
     assert_valid(st, (0.0, 1.0, 0.0, 1.0), 0.35)
     # one common scale factor: the size distribution is kept
     np.testing.assert_allclose(st.radius / st.radius[0], radii / radii[0], rtol=1e-14)
@@ -74,42 +76,42 @@ def test_rsa_any_radii():
 
 @pytest.mark.parametrize("size_ratio", [1.0, 1.4])
 def test_dense_packing_phi_08(size_ratio):
-    st, attrs = configs.make_packing(300, 0.8, None, "dense", 2, size_ratio=size_ratio)
+    st, attrs = packing.make_packing(300, 0.8, None, "dense", 2, size_ratio=size_ratio)
     assert attrs["method"] == "dense"
     assert_valid(st, (0.0, 1.0, 0.0, 1.0), 0.8)
     # strictly positive gaps, from the inflation, not just round-off
-    assert pair_ratio_brute(st.x, st.y, st.radius) > 1.0 + 0.4 * configs.INFLATION
+    assert pair_ratio_brute(st.x, st.y, st.radius) > 1.0 + 0.4 * packing.INFLATION
 
 
 def test_dense_in_subregion():
     region = (0.0, 1.0, 0.0, 0.5)
-    st, _ = configs.make_packing(250, 0.78, region, "dense", 1, size_ratio=1.4)
+    st, _ = packing.make_packing(250, 0.78, region, "dense", 1, size_ratio=1.4)
     assert_valid(st, region, 0.78)
 
 
 def test_auto_method():
-    assert configs.packing_spec(100, 0.3).method == "rsa"
-    assert configs.packing_spec(100, 0.6).method == "dense"
+    assert packing.packing_spec(100, 0.3).method == "rsa"
+    assert packing.packing_spec(100, 0.6).method == "dense"
 
 
 def test_same_seed_same_arrays_different_seed_differs():
-    a, _ = configs.make_packing(300, 0.4, None, "rsa", 7, velocities="maxwell",
+    a, _ = packing.make_packing(300, 0.4, None, "rsa", 7, velocities="maxwell",
                                 mass_ratio=4.0)
-    b, _ = configs.make_packing(300, 0.4, None, "rsa", 7, velocities="maxwell",
+    b, _ = packing.make_packing(300, 0.4, None, "rsa", 7, velocities="maxwell",
                                 mass_ratio=4.0)
-    c, _ = configs.make_packing(300, 0.4, None, "rsa", 8, velocities="maxwell",
+    c, _ = packing.make_packing(300, 0.4, None, "rsa", 8, velocities="maxwell",
                                 mass_ratio=4.0)
     assert array_bytes(a) == array_bytes(b)
     assert a.x.tobytes() != c.x.tobytes()
     # the positions do not depend on the velocity option (separate random streams)
-    d, _ = configs.make_packing(300, 0.4, None, "rsa", 7)
+    d, _ = packing.make_packing(300, 0.4, None, "rsa", 7)
     assert d.x.tobytes() == a.x.tobytes()
 
 
 def test_same_seed_identical_files(tmp_path):
-    d1 = configs.get_packing(200, 0.8, None, "dense", 4, root=tmp_path / "a", size_ratio=1.4)
-    d2 = configs.get_packing(200, 0.8, None, "dense", 4, root=tmp_path / "b", size_ratio=1.4)
-    name = configs.packing_path(".", 200, 0.8, None, "dense", 4, size_ratio=1.4).name
+    d1 = packing.get_packing(200, 0.8, None, "dense", 4, root=tmp_path / "a", size_ratio=1.4)
+    d2 = packing.get_packing(200, 0.8, None, "dense", 4, root=tmp_path / "b", size_ratio=1.4)
+    name = packing.packing_path(".", 200, 0.8, None, "dense", 4, size_ratio=1.4).name
     f1 = read_state(tmp_path / "a" / name, check=False)
     f2 = read_state(tmp_path / "b" / name, check=False)
     assert array_bytes(f1) == array_bytes(f2) == array_bytes(d1) == array_bytes(d2)
@@ -122,19 +124,19 @@ def test_check_packing_matches_brute_force():
     x = rng.uniform(0.02, 0.98, n)
     y = rng.uniform(0.02, 0.98, n)
     with pytest.raises(InputError, match="overlap"):
-        configs.check_packing(x, y, r, (0.0, 1.0, 0.0, 1.0))
+        packing.check_packing(x, y, r, (0.0, 1.0, 0.0, 1.0))
     # spread them out until none overlap, then the minimum ratio must agree
-    st, _ = configs.make_packing(None, 0.3, None, "rsa", 0, radii=r)
-    ratio, _ = configs.check_packing(st.x, st.y, st.radius, (0.0, 1.0, 0.0, 1.0))
+    st, _ = packing.make_packing(None, 0.3, None, "rsa", 0, radii=r)
+    ratio, _ = packing.check_packing(st.x, st.y, st.radius, (0.0, 1.0, 0.0, 1.0))
     assert ratio == pytest.approx(pair_ratio_brute(st.x, st.y, st.radius), rel=1e-14)
 
 
 # ----------------------------------------------------------------------------- velocities, species
 
 def test_velocities_rest_and_speed():
-    st, _ = configs.make_packing(500, 0.2, None, "rsa", 1)
+    st, _ = packing.make_packing(500, 0.2, None, "rsa", 1)
     assert np.all(st.vx == 0) and np.all(st.vy == 0)
-    st, _ = configs.make_packing(500, 0.2, None, "rsa", 1, velocities="speed", v0=2.5)
+    st, _ = packing.make_packing(500, 0.2, None, "rsa", 1, velocities="speed", v0=2.5)
     np.testing.assert_allclose(np.hypot(st.vx, st.vy), 2.5, rtol=1e-15, atol=0)
     # directions cover the circle (mean of unit vectors ~ 1/sqrt(N))
     assert abs(np.mean(st.vx)) < 0.5 and abs(np.mean(st.vy)) < 0.5
@@ -143,7 +145,7 @@ def test_velocities_rest_and_speed():
 def test_maxwell_mean_energy_per_species():
     n = 4000
     kT = 1.7
-    st, _ = configs.make_packing(n, 0.2, None, "rsa", 2, velocities="maxwell", kT=kT,
+    st, _ = packing.make_packing(n, 0.2, None, "rsa", 2, velocities="maxwell", kT=kT,
                                  mass_ratio=4.0, fraction_heavy=0.5)
     e = 0.5 * st.mass * (st.vx ** 2 + st.vy ** 2)
     # in 2D the energy of one disk is exponential with mean kT and std kT
@@ -153,57 +155,57 @@ def test_maxwell_mean_energy_per_species():
 
 
 def test_species_masses_random_and_alternating():
-    st, attrs = configs.make_packing(501, 0.3, None, "rsa", 1, mass_ratio=4.0,
+    st, attrs = packing.make_packing(501, 0.3, None, "rsa", 1, mass_ratio=4.0,
                                      fraction_heavy=0.5)
     heavy = st.species == 1
     assert heavy.sum() == round(0.5 * 501) == attrs["n_heavy"]
     assert np.all(st.mass[heavy] == 4.0) and np.all(st.mass[~heavy] == 1.0)
     assert not np.array_equal(np.flatnonzero(heavy) % 2, np.ones(heavy.sum()))
-    st, _ = configs.make_packing(500, 0.3, None, "rsa", 1, mass_ratio=4.0,
+    st, _ = packing.make_packing(500, 0.3, None, "rsa", 1, mass_ratio=4.0,
                                  assign="alternating")
     np.testing.assert_array_equal(st.species, np.arange(500) % 2)
     # sizes only: species marks the large disks
-    st, _ = configs.make_packing(300, 0.3, None, "rsa", 1, size_ratio=1.4)
+    st, _ = packing.make_packing(300, 0.3, None, "rsa", 1, size_ratio=1.4)
     np.testing.assert_array_equal(st.species == 1, st.radius == st.radius.max())
 
 
 # ----------------------------------------------------------------------------- cache
 
 def test_packing_path_scheme_and_round_trip():
-    p = configs.packing_path("results/packings", 1000, 0.5, (0, 1, 0, 0.5), "rsa", 1)
+    p = packing.packing_path("results/packings", 1000, 0.5, (0, 1, 0, 0.5), "rsa", 1)
     assert p == Path("results/packings/n1000_phi0.5_region0-1-0-0.5_rsa_seed1.nc")
-    p = configs.packing_path("r", 300, 0.8, None, "auto", 2, size_ratio=1.4)
+    p = packing.packing_path("r", 300, 0.8, None, "auto", 2, size_ratio=1.4)
     assert p.name == "n300_phi0.8_region0-1-0-1_dense_seed2_sr1.4_fl0.5.nc"
     specs = [
-        configs.packing_spec(1000, 0.003, None, "rsa", 1, mass_ratio=4, velocities="speed"),
-        configs.packing_spec(50, 0.123456789012, (0.00001, 1.5, 0.25, 0.75), "rsa", 9,
+        packing.packing_spec(1000, 0.003, None, "rsa", 1, mass_ratio=4, velocities="speed"),
+        packing.packing_spec(50, 0.123456789012, (0.00001, 1.5, 0.25, 0.75), "rsa", 9,
                              box=(2.0, 1.0), size_ratio=1.4, fraction_large=0.25, mass=2.0,
                              assign="alternating", velocities="maxwell", kT=0.1),
     ]
     assert specs[0].name == "n1000_phi0.003_region0-1-0-1_rsa_seed1_mr4_fh0.5_speed1.nc"
     for spec in specs:
-        assert configs.parse_packing_path(Path("x") / spec.name) == spec
-    args = configs.pack_cli_args(Path("results/packings") / specs[1].name)
+        assert packing.parse_packing_path(Path("x") / spec.name) == spec
+    args = packing.pack_cli_args(Path("results/packings") / specs[1].name)
     assert args[-2:] == ["--out", str(Path("results/packings") / specs[1].name)]
     with pytest.raises(InputError):
-        configs.parse_packing_path("n10_phi0.50_region0-1-0-1_rsa_seed1.nc")  # not canonical
+        packing.parse_packing_path("n10_phi0.50_region0-1-0-1_rsa_seed1.nc")  # not canonical
 
 
 def test_get_packing_made_once_then_loaded(tmp_path, monkeypatch):
     args = (400, 0.5, (0.0, 1.0, 0.0, 0.5), "rsa", 1)
-    st = configs.get_packing(*args, root=tmp_path)
-    path = configs.packing_path(tmp_path, *args)
+    st = packing.get_packing(*args, root=tmp_path)
+    path = packing.packing_path(tmp_path, *args)
     assert path.exists() and not list(tmp_path.glob(".*"))  # no temporary file left
     mtime = path.stat().st_mtime_ns
 
     def fail(*a, **k):
         raise AssertionError("made again instead of loaded")
 
-    monkeypatch.setattr(configs, "make_packing", fail)
-    again = configs.get_packing(*args, root=tmp_path)
+    monkeypatch.setattr(packing_cache, "make_packing", fail)
+    again = packing.get_packing(*args, root=tmp_path)
     assert path.stat().st_mtime_ns == mtime
     assert array_bytes(again) == array_bytes(st)
-    attrs = configs._read_attrs(path)
+    attrs = read_attrs(path)
     assert attrs["n"] == 400 and attrs["phi"] == 0.5 and attrs["method"] == "rsa"
     assert attrs["seed"] == 1 and list(attrs["region"]) == [0.0, 1.0, 0.0, 0.5]
     assert attrs["engine_version"] == __version__ and "PCG64" in attrs["generator"]
@@ -212,36 +214,36 @@ def test_get_packing_made_once_then_loaded(tmp_path, monkeypatch):
 
 
 def test_get_packing_refuses_foreign_file(tmp_path):
-    path = configs.packing_path(tmp_path, 100, 0.3, None, "rsa", 1)
-    other, attrs = configs.make_packing(100, 0.3, None, "rsa", 2)
+    path = packing.packing_path(tmp_path, 100, 0.3, None, "rsa", 1)
+    other, attrs = packing.make_packing(100, 0.3, None, "rsa", 2)
     attrs["packing_name"] = "something else"
     write_state(path, other, attrs=attrs)
     with pytest.raises(InputError, match="not made by this request"):
-        configs.get_packing(100, 0.3, None, "rsa", 1, root=tmp_path)
+        packing.get_packing(100, 0.3, None, "rsa", 1, root=tmp_path)
 
 
 # ----------------------------------------------------------------------------- crater
 
 def test_crater_bed_and_projectile(tmp_path):
-    bed = configs.crater_bed(1000, seed=1, root=tmp_path)
-    assert configs.crater_bed_path(1000, 1, tmp_path).exists()
+    bed = packing.crater_bed(1000, seed=1, root=tmp_path)
+    assert packing.crater_bed_path(1000, 1, tmp_path).exists()
     r = (4 * math.pi * 1000) ** -0.5
     assert bed.n == 1000 and r == pytest.approx(8.92e-3, abs=5e-6)
     np.testing.assert_allclose(bed.radius, r, rtol=1e-15, atol=0)
-    assert_valid(bed, configs.CRATER_REGION, 0.5)
+    assert_valid(bed, packing.CRATER_REGION, 0.5)
     assert np.all(bed.vx == 0) and np.all(bed.vy == 0) and np.all(bed.mass == 1.0)
     assert np.all(bed.species == 0)
 
-    st = configs.add_projectile(bed, mass=25.0, radius_ratio=5.0, v0=5.0)
+    st = packing.add_projectile(bed, mass=25.0, radius_ratio=5.0, v0=5.0)
     assert st.n == 1001
     assert (st.x[-1], st.y[-1], st.vx[-1], st.vy[-1]) == (0.5, 0.75, 0.0, -5.0)
     assert st.radius[-1] == pytest.approx(5 * r, rel=1e-15) and st.mass[-1] == 25.0
     assert st.species[-1] == 1 and np.all(st.species[:-1] == 0)
     assert_valid(st, (0.0, 1.0, 0.0, 1.0))
     with pytest.raises(InputError, match="does not fit"):
-        configs.add_projectile(bed, mass=25.0, radius_ratio=30.0, v0=5.0)  # past the top
+        packing.add_projectile(bed, mass=25.0, radius_ratio=30.0, v0=5.0)  # past the top
     with pytest.raises(InputError, match="overlap bed disk"):
-        configs.add_projectile(bed, mass=25.0, radius=0.1, v0=5.0, position=(0.5, 0.55))
+        packing.add_projectile(bed, mass=25.0, radius=0.1, v0=5.0, position=(0.5, 0.55))
 
 
 # ----------------------------------------------------------------------------- bad requests
@@ -264,21 +266,21 @@ def test_crater_bed_and_projectile(tmp_path):
 ])
 def test_bad_requests_fail_at_once(args, kwargs, match):
     with pytest.raises(InputError, match=match):
-        configs.make_packing(*args, **kwargs)
+        packing.make_packing(*args, **kwargs)
     with pytest.raises(InputError, match=match):
-        configs.packing_path("results/packings", *args, **kwargs)
+        packing.packing_path("results/packings", *args, **kwargs)
 
 
 @pytest.mark.parametrize("args", [(20000, 0.52, None, "rsa"), (10000, 0.8, None, "dense")])
 def test_time_budget_stops_with_advice(args):
     with pytest.raises(InputError, match="time-budget"):
-        configs.make_packing(*args, 1, time_budget=1e-3)
+        packing.make_packing(*args, 1, time_budget=1e-3)
 
 
 def test_jammed_request_is_refused():
     # 100 bidisperse disks with walls jam below 0.83: every attempt ends force-balanced
     with pytest.raises(InputError, match="jammed"):
-        configs.make_packing(100, 0.83, None, "dense", 1, size_ratio=1.4)
+        packing.make_packing(100, 0.83, None, "dense", 1, size_ratio=1.4)
 
 
 # ----------------------------------------------------------------------------- command line
@@ -294,7 +296,7 @@ def test_cli_pack_and_bad_request(tmp_path):
                   "--mass-ratio", "4", "--velocities", "speed", "--v0", "2", "--out", str(out))
     assert res.returncode == 0, res.stderr
     st = read_state(out, check=False)
-    ref, _ = configs.make_packing(300, 0.4, (0, 1, 0, 0.5), "auto", 3, mass_ratio=4.0,
+    ref, _ = packing.make_packing(300, 0.4, (0, 1, 0, 0.5), "auto", 3, mass_ratio=4.0,
                                   velocities="speed", v0=2.0)
     assert array_bytes(st) == array_bytes(ref)
 
@@ -312,7 +314,7 @@ def test_cli_crater_from_cache(tmp_path):
                   "--mass", "25", "--radius-ratio", "5", "--v0", "5", "--out", str(out))
     assert res.returncode == 0, res.stderr
     st = read_state(out, check=False)
-    bed = read_state(configs.crater_bed_path(500, 2, tmp_path / "c"), check=False)
+    bed = read_state(packing.crater_bed_path(500, 2, tmp_path / "c"), check=False)
     assert st.n == 501 and array_bytes(bed)[0] == st.x[:-1].tobytes()
     assert st.radius[-1] == pytest.approx(5 * (4 * math.pi * 500) ** -0.5, rel=1e-14)
     res = run_cli("crater", "--bed", str(out), "--mass", "25", "--radius-ratio", "5",

@@ -1,8 +1,8 @@
-"""Command line: ``python -m engine {run,pack,crater,scene,show} ...``.
+"""Command line: ``python -m engine {run,pack,crater,scene,show,merge,worktime,stability} ...``.
 
-Each subcommand lives with the module that does the work; this file only wires them up and
-turns :class:`engine.errors.InputError` (and argparse's own complaints) into one line on
-stderr with exit status 2.
+One module per subcommand (``engine/cli/<name>.py``, each with ``register`` and ``main``);
+this file only wires them up and turns :class:`engine.errors.InputError` (and argparse's own
+complaints) into one line on stderr with exit status 2.
 """
 
 from __future__ import annotations
@@ -10,7 +10,11 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .errors import InputError
+from ..errors import InputError
+from . import crater, merge, pack, run, scene, show, stability, worktime
+
+#: the subcommands, in the order of ``--help``
+COMMANDS = (run, pack, crater, scene, show, merge, worktime, stability)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -20,20 +24,13 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from . import cli_run
-    from . import __version__
+    from .. import __version__
 
     p = _Parser(prog="python -m engine", description="Event-driven hard-disk simulator")
     p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    cli_run.register(sub)
-    for modname in ("configs", "scenes"):
-        try:
-            mod = __import__(f"engine.{modname}", fromlist=["register"])
-        except ImportError:
-            continue
-        if hasattr(mod, "register"):
-            mod.register(sub)
+    for command in COMMANDS:
+        command.register(sub)
     return p
 
 

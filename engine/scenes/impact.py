@@ -1,0 +1,120 @@
+"""Scene ``crater``: seed §3.5, figures 5–6.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+
+from .. import theory
+from .provenance import U_LEN, U_TIME, dataset, member_seed, provenance, var
+
+
+def crater_bed_file(n=1000, seed=0, member=0, root="results/packings") -> Path:
+    """The cached bed file a crater scene point of (n, seed, member) reads or makes: for a
+    workflow rule's input (see engine.configs.crater_bed_path)."""
+    from .. import packing
+    return packing.crater_bed_path(int(n), member_seed(seed, member), root)
+
+
+def _crater(p):
+    """Crater of a projectile falling into a bed of disks (seed §3.5, figures 5 and 6).
+
+    Start: the bed of ``n`` = 1000 disks at rest, mass m = 1, radius r = (4πN)^-1/2 (φ = 1/2 in
+    the lower half of the unit box), made by random sequential addition with seed
+    ``seed_used`` and cached under ``bed_cache`` (engine.configs.crater_bed); the projectile
+    (mass M = ``mass_ratio`` × m = 25, radius R = ``radius_ratio`` × r = 5 r) at
+    (0.5, 0.75) moving at (0, −v0), v0 = 5 (a negative v0 moves it up).  Run: walls,
+    restitution ξ = 0.5 (walls: ``xi_wall``, default ξ), TC model with tc = 1e-6, until
+    ``energy_fraction`` = 10 % of the initial kinetic energy is left, with a guard of
+    ``max_events`` = 1e8 events.
+
+    Choice of tc, measured (5 beds of 1000 disks, mean ± standard error of the crater size):
+    without the TC model every run ends in inelastic collapse (at M/m = 25, R/r = 5:
+    crater 0.41 ± 0.05, stopped early); with it, at M/m = 25, R/r = 5, ξ = 0.5, tc = 1e-8,
+    1e-7, 1e-6, 1e-5 give 0.582, 0.580, 0.585, 0.589 (± 0.012); at M/m = 100: 0.654,
+    0.660, 0.656, 0.673; at R/r = 25: 0.549, 0.547, 0.548, 0.569 (± 0.003).  tc = 1e-6
+    (≈ 6e-4 of the time r/v0 the projectile takes to cross a bed radius) is the largest
+    value whose result agrees with tc → 0; it cuts the events by half compared with 1e-8
+    (~3.5e4 events, 0.05 s at the defaults).
+
+    Records the initial and final positions and the radius of every disk (dimension
+    ``particle``, the projectile last and flagged), the crater size (fraction of bed disks
+    displaced by more than 0.1 r, seed §3.5) and the stop reason.  With ``snapshots`` = K
+    > 0 it also records K frames of positions (dimension ``frame``) for an animation: a
+    first run finds the time t1 the energy takes to fall to the threshold, a second run
+    samples K evenly spaced times in [0, t1] (sampling moves every disk to the sample time,
+    which changes round-off, so the second run is another, equally valid, realisation; its
+    final state is what the file records).  Frames the second run did not reach (it may end
+    before t1) repeat its final state, and ``frame_time`` says the time shown.
+
+    Leaves out: velocities and energy records (figures 5 and 6 need positions only), frames
+    unless asked for.
+    """
+    from .. import packing, run
+
+    xi = p["xi"]
+    xi_wall = xi if p["xi_wall"] is None else p["xi_wall"]
+    p = dict(p, xi_wall=xi_wall)
+    if min(xi, xi_wall) >= 1.0:
+        raise InputError("scene crater: the run ends when the energy falls to energy_fraction, "
+                         "which needs xi < 1 or xi_wall < 1")
+    bed = packing.crater_bed(p["n"], member_seed(p["seed"], p["member"]), root=p["bed_cache"])
+    st = packing.add_projectile(bed, mass=p["mass_ratio"] * float(bed.mass[0]), v0=p["v0"],
+                                radius_ratio=p["radius_ratio"])
+    kw = dict(xi=xi, xi_wall=xi_wall, tc=p["tc"], until_energy_fraction=p["energy_fraction"],
+              max_events=p["max_events"])
+    res = run(st, **kw)
+    runs = [res]
+    frames = None
+    if p["snapshots"] > 0:
+        times = np.linspace(0.0, res.state.time, p["snapshots"])
+        fx, fy, ft = [], [], []
+
+        def on_sample(t, s, c):
+            fx.append(s.x.copy())
+            fy.append(s.y.copy())
+            ft.append(t)
+
+        res = run(st, sample_times=times, on_sample=on_sample, **kw)
+        runs.append(res)
+        while len(ft) < p["snapshots"]:
+            fx.append(res.state.x.copy())
+            fy.append(res.state.y.copy())
+            ft.append(res.state.time)
+        frames = (np.array(fx), np.array(fy), np.array(ft))
+    f = res.state
+    nb = bed.n
+    r_bed = float(bed.radius[0])
+    size = theory.crater_size(st.x[:nb], st.y[:nb], f.x[:nb], f.y[:nb], r_bed)
+    proj = np.zeros(st.n, np.int8)
+    proj[-1] = 1
+    data = {
+        "x0": var("particle", st.x, U_LEN, "initial x"),
+        "y0": var("particle", st.y, U_LEN, "initial y"),
+        "x": var("particle", f.x, U_LEN, "final x"),
+        "y": var("particle", f.y, U_LEN, "final y"),
+        "radius": var("particle", st.radius, U_LEN, "disk radius"),
+        "is_projectile": var("particle", proj, "1", "disk is the projectile",
+                              flag_values=np.array([0, 1], np.int8),
+                              flag_meanings="bed projectile"),
+        "crater_size": var((), size, "1",
+                            "fraction of bed disks displaced by more than 0.1 r"),
+    }
+    coords = {}
+    if frames is not None:
+        data["frame_x"] = var(("frame", "particle"), frames[0], U_LEN, "x in the frame")
+        data["frame_y"] = var(("frame", "particle"), frames[1], U_LEN, "y in the frame")
+        coords["frame_time"] = ("frame", frames[2], {"units": U_TIME,
+                                                     "long_name": "time of the frame"})
+    # the attributes describe the run whose final state is recorded (the second, with frames)
+    attrs = provenance("crater", p, [res], False,
+                        {"bed_file": str(packing.crater_bed_path(
+                            p["n"], member_seed(p["seed"], p["member"]), p["bed_cache"])),
+                         "bed_radius": r_bed, "projectile_mass": float(st.mass[-1]),
+                         "projectile_radius": float(st.radius[-1]), "time_final": f.time,
+                         "runs": len(runs)})
+    return dataset(data, coords, attrs)

@@ -1,0 +1,97 @@
+"""What every scene file records: seeds, engine version and source, git commit, run counters,
+and the variables' units (see :mod:`engine.scenes`).
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import functools
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__, source_hash
+
+
+U_LEN = "box length"
+U_VEL = "box length / time unit"
+U_MASS = "mass unit"
+U_EN = "mass unit * (box length / time unit)^2"
+U_TIME = "time unit"
+
+
+def member_seed(seed: int, member: int) -> int:
+    """The seed a member's generators use: SeedSequence([seed, member]).generate_state(1)[0]
+    (a uint32; numpy's SeedSequence mixes the pair so neighbouring members are independent)."""
+    return int(np.random.SeedSequence([int(seed), int(member)]).generate_state(1)[0])
+
+
+@functools.lru_cache(maxsize=1)
+def git_commit() -> str:
+    """``git rev-parse HEAD`` of the tree this engine lives in, with ``-dirty`` appended when
+    engine/ has changes not in HEAD; ``unknown`` when git or the repository is missing."""
+    here = Path(__file__).resolve().parents[1]  # engine/
+    try:
+        head = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True,
+                              text=True, timeout=10)
+        if head.returncode != 0:
+            return "unknown"
+        commit = head.stdout.strip()
+        diff = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--", "."],
+                              capture_output=True, text=True, timeout=10)
+        if diff.returncode == 0 and diff.stdout.strip():
+            commit += "-dirty"
+        return commit
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def var(dims, data, units, long_name, **extra):
+    attrs = {"units": units, "long_name": long_name}
+    attrs.update(extra)
+    return (dims, np.asarray(data), attrs)
+
+
+_SPECIES_ATTRS = {"long_name": "species", "units": "1", "flag_values": np.array([0, 1], np.int8),
+                  "flag_meanings": "light heavy"}
+
+
+def species_coord():
+    return ("species", np.array([0, 1], np.int8), dict(_SPECIES_ATTRS))
+
+
+def provenance(name, p, runs, xi_all_one, extra=None) -> dict:
+    """Global attributes: scene, parameters, seeds, engine and run records (module doc)."""
+    attrs = {"title": f"hard-disk scene {name}", "scene": name,
+             "source": "engine.scenes (event-driven hard disks; Lauten's five experiments)",
+             "Conventions": "CF-1.8"}
+    for k, v in p.items():
+        if v is None:  # netCDF has no null attribute; the scenes resolve their Nones first
+            v = "none"
+        attrs[k] = np.array(v, np.float64) if isinstance(v, tuple) else v
+    attrs["seed_used"] = member_seed(p["seed"], p["member"])
+    attrs["engine_version"] = __version__
+    attrs["engine_source_hash"] = source_hash()
+    attrs["git_commit"] = git_commit()
+    attrs["wall_seconds"] = float(sum(r.wall_seconds for r in runs))
+    attrs["compile_seconds"] = float(sum(r.compile_seconds for r in runs))
+    attrs["events"] = int(sum(r.events for r in runs))
+    attrs["pp_collisions"] = int(sum(r.pp_collisions for r in runs))
+    attrs["wall_collisions"] = int(sum(r.wall_collisions for r in runs))
+    e0 = np.array([r.energy_initial for r in runs])
+    e1 = np.array([r.energy_final for r in runs])
+    if xi_all_one:
+        attrs["energy_error"] = float(np.max(np.abs(e1 / e0 - 1.0)))
+    else:
+        attrs["energy_fraction_final"] = float(e1.sum() / e0.sum())
+    reasons = sorted({r.stop_reason for r in runs})
+    attrs["stop_reason"] = ",".join(reasons)
+    attrs.update(extra or {})
+    attrs["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    return attrs
+
+
+def dataset(data_vars, coords, attrs):
+    import xarray as xr
+    return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)

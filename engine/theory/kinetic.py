@@ -1,0 +1,93 @@
+"""Kinetic theory of a granular gas of equal disks: Enskog's collision frequency and Haff's law.
+
+Haff's law (homogeneous cooling, experiment ``haff``)
+-----------------------------------------------------
+Equal hard disks of diameter σ = 2r and mass m, number density n = N/L², area fraction φ, in a
+periodic box with restitution ξ and no mean flow; granular temperature T = ⟨½ m v²⟩ = E/N
+(2D: one T per disk, ½ T per degree of freedom).
+
+*Collision frequency.*  A disk meets, relative to another, a strip of width 2σ, so with Enskog's
+contact value g(σ) of the pair correlation a disk collides at the rate
+ω = n g(σ) · 2σ · ⟨|v12|⟩.  For Maxwellian velocities each component of v12 = v1 − v2 is
+normal with variance 2T/m, so |v12| is Rayleigh with ⟨|v12|⟩ = √(π T/m) and
+
+    ω = 2 σ n g(σ) √(π T / m).
+
+*Energy loss.*  A collision with normal relative speed u = v12 · n̂ loses
+(1 − ξ²) (μ/2) u² = (1 − ξ²) m u² / 4 (reduced mass μ = m/2).  Collisions are weighted by u:
+with the impact parameter b uniform on (−σ, σ), u = |v12| cos α, b = σ sin α, so
+⟨u²⟩_coll = ⟨cos² α⟩_b ⟨|v12|³⟩ / ⟨|v12|⟩ = (2/3) · 3 (2T/m) = 4T/m (for a 2D Rayleigh law of
+scale s, ⟨v³⟩/⟨v⟩ = 3 s², s² = 2T/m).  Each collision thus takes (1 − ξ²) T from the gas, and a
+disk takes part in ω collisions per unit time, each shared by two disks:
+
+    dT/dt = −ζ T,   ζ = (1 − ξ²) ω / 2   (d = 2),   so   dT/dt = −B T^{3/2},
+    B = (1 − ξ²) n σ g(σ) √(π / m),
+
+whose solution is Haff's law (Haff 1983, J. Fluid Mech. 134, 401; Brilliantov & Pöschel,
+*Kinetic Theory of Granular Gases*, 2004, ch. 7)
+
+    T(t) = T0 / (1 + t/τ)²,   τ = 2 / (B √T0).
+
+(Check: dT/dt = −(2/τ) T0 (1 + t/τ)^-3 = −(2/(τ √T0)) T^{3/2}.)  Collisions per disk up to t:
+K(t) = ∫ω dt = ω0 τ ln(1 + t/τ) with ω0 τ = 4/(1 − ξ²).  The contact value is Henderson's
+(Mol. Phys. 30, 971, 1975): his equation of state Z = (1 + φ²/8)/(1 − φ)² with Z = 1 + 2φ g(σ)
+(2D virial route) gives g(σ) = (1 − 7φ/16)/(1 − φ)².
+
+The runs: N disks at φ placed by random sequential addition, Maxwellian velocities, a short
+elastic run (``equilibrate`` collisions per disk) so that the positions are those of an
+equilibrium hard-disk fluid rather than of RSA, then the mean velocity removed and the
+velocities scaled to T0 = E/N = 1 exactly; the inelastic run is sampled at t/τ on a grid and
+T(t)/T_Haff(t) is averaged over the members.  The deviation is max |⟨T⟩/T_Haff − 1| over
+t ≤ ``t_few`` τ and over the whole run.  Haff's law holds in the homogeneous state; a large
+system (N (1 − ξ²) large) is unstable to shear and density modes (clustering, Goldhirsch &
+Zanetti 1993), which make T(t) fall more slowly than Haff's law at late times.  A scan of φ
+at fixed N separates density effects from size effects, and a control measures the elastic
+collision frequency of the same starts against Enskog's ω (it tests g(σ), the starts and the
+engine, leaving inelasticity as the only difference).
+
+Measured at the full sizes (φ = 0.1, 8 members; see the table for the numbers of a run): the
+control agrees with Enskog–Henderson to ≤ 0.5 % (φ = 0.02 … 0.2); at t ≤ 3τ the deviation
+from Haff's law is ≈ 6 % (ξ = 0.9) and ≈ 10 % (ξ = 0.8), T falling more slowly than the law,
+the same for every N from 300 to 10⁴ (so not noise, which falls as 1/√N, nor system size),
+and it scales with density: 1.2 %, 3.4 %, 6 %, 10 % at φ = 0.02, 0.05, 0.1, 0.2 (ξ = 0.9).
+It is the cooling rate beyond Enskog's molecular chaos: after a few collisions per disk the
+loss per collision falls to ~0.95–0.97 of (1 − ξ²) T and the collision rate to ~0.98 of ω
+(velocity correlations that inelastic collisions build up; the kurtosis a2 ≈ −0.025 matches
+the Sonine value of van Noije & Ernst 1998 and accounts for only ~0.5 % of ζ).  Over
+t ≤ 10τ the deviation grows with N (ξ = 0.9: 4 % at N = 100 to 17 % at 10⁴; ξ = 0.8: 3 % to
+31 %): the shear and clustering instability of the larger boxes.  Only N = 100 (L ≈ 6
+mean free paths) looks closer to the law, because its noise is large and it is stable.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def henderson_g(phi):
+    """Contact value of the hard-disk pair correlation, g(σ) = (1 − 7φ/16)/(1 − φ)²
+    (Henderson 1975, from Z = (1 + φ²/8)/(1 − φ)² = 1 + 2φ g(σ))."""
+    phi = np.asarray(phi, dtype=np.float64)
+    return (1.0 - 7.0 * phi / 16.0) / (1.0 - phi) ** 2
+
+
+def enskog_frequency(n, sigma, phi, T, m=1.0):
+    """Enskog collision frequency of a disk, ω = 2 σ n g(σ) √(π T/m) (2D hard disks)."""
+    return 2.0 * sigma * n * henderson_g(phi) * np.sqrt(np.pi * np.asarray(T) / m)
+
+
+def haff_B(xi, n, sigma, phi, m=1.0):
+    """B of dT/dt = −B T^{3/2}: B = (1 − ξ²) n σ g(σ) √(π/m) (module doc)."""
+    return (1.0 - xi * xi) * n * sigma * henderson_g(phi) * math.sqrt(math.pi / m)
+
+
+def haff_tau(xi, n, sigma, phi, T0=1.0, m=1.0):
+    """Haff's time τ = 2/(B √T0), T(t) = T0/(1 + t/τ)²."""
+    return 2.0 / (haff_B(xi, n, sigma, phi, m) * math.sqrt(T0))
+
+
+def haff_temperature(t, T0, tau):
+    """Haff's law T(t) = T0/(1 + t/τ)²."""
+    return T0 / (1.0 + np.asarray(t, dtype=np.float64) / tau) ** 2
