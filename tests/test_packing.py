@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine import __version__, packing, read_state, write_state
+from engine import __version__, packing, read_state, theory, write_state
 from engine.packing import cache as packing_cache
 from engine.packing.cache import read_attrs
 from engine.errors import InputError
@@ -138,8 +138,13 @@ def test_velocities_rest_and_speed():
     assert np.all(st.vx == 0) and np.all(st.vy == 0)
     st, _ = packing.make_packing(500, 0.2, None, "rsa", 1, velocities="speed", v0=2.5)
     np.testing.assert_allclose(np.hypot(st.vx, st.vy), 2.5, rtol=1e-15, atol=0)
-    # directions cover the circle (mean of unit vectors ~ 1/sqrt(N))
-    assert abs(np.mean(st.vx)) < 0.5 and abs(np.mean(st.vy)) < 0.5
+    # directions uniform on the circle: each mean of the unit vectors has standard deviation
+    # 1/sqrt(2N) (4 sigma allowed), and the angles pass KS against the uniform law at 0.1 %
+    n = st.n
+    assert abs(np.mean(st.vx / 2.5)) < 4 / math.sqrt(2 * n)
+    assert abs(np.mean(st.vy / 2.5)) < 4 / math.sqrt(2 * n)
+    angle = np.mod(np.arctan2(st.vy, st.vx), 2 * np.pi) / (2 * np.pi)
+    assert theory.ks_uniform(angle) < 1.95 / math.sqrt(n)
 
 
 def test_maxwell_mean_energy_per_species():

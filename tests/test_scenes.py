@@ -210,15 +210,19 @@ def test_energy_decay_inelastic_and_elastic(tmp_path):
 
 # ----------------------------------------------------------------------------- crater
 
-def test_crater_size_in_unit_interval(tmp_path, bed_root):
+def test_crater_size_counts_displaced_bed_disks(tmp_path, bed_root):
     ds = scenes.crater(n=200, bed_cache=bed_root)
     size = float(ds.crater_size)
-    assert 0.0 < size <= 1.0
     assert ds.attrs["stop_reason"] == "energy_fraction"
     assert ds.attrs["energy_fraction_final"] <= 0.1
     nb = 200
-    assert size == A.crater_size(ds.x0.values[:nb], ds.y0.values[:nb], ds.x.values[:nb],
-                                 ds.y.values[:nb], ds.radius.values[0])
+    # the seed's definition, counted here disk by disk: moved more than 0.1 r from its start
+    r = ds.radius.values[0]
+    moved = [math.sqrt((ds.x.values[i] - ds.x0.values[i]) ** 2
+                       + (ds.y.values[i] - ds.y0.values[i]) ** 2) > 0.1 * r for i in range(nb)]
+    assert size == sum(moved) / nb
+    # a 25-fold mass at 5 box lengths per time unit churns most of a 200-disk bed, not all
+    assert 0.5 < size < 1.0
     assert ds.is_projectile.values.tolist() == [0] * nb + [1]
     assert ds.radius.values[-1] == pytest.approx(5.0 * ds.radius.values[0])
     assert ds.radius.values[0] == pytest.approx((4 * math.pi * 200) ** -0.5)
@@ -242,7 +246,10 @@ def test_crater_snapshots(tmp_path, bed_root):
     t = ds.frame_time.values
     assert t[0] == 0.0 and np.all(np.diff(t) >= 0)
     assert np.array_equal(ds.frame_x.values[0], ds.x0.values)
-    assert np.array_equal(ds.frame_y.values[-1], ds.y.values) or t[-1] < ds.attrs["time_final"]
+    # the last frame is at the end of the first run, which the second one repeats exactly
+    assert t[-1] == ds.attrs["time_final"]
+    assert np.array_equal(ds.frame_x.values[-1], ds.x.values)
+    assert np.array_equal(ds.frame_y.values[-1], ds.y.values)
     check_file(ds, tmp_path / "cs.nc", "crater", CRATER_FRAMES)
     with pytest.raises(InputError, match="xi < 1"):
         scenes.crater(n=200, xi=1.0, bed_cache=bed_root)

@@ -13,22 +13,25 @@ short enough: the reference run from a start perturbed at the round-off level mu
 ``CHAOS_TOL`` of the unperturbed one (:func:`chaos_divergence`).  If a comparison diverges,
 shorten the run; do not loosen the tolerance.
 
-The engine is optional here: without it (it is imported lazily) the engine tests are skipped
-and the reference's own tests still run.
 """
 
 from __future__ import annotations
 
 import math
-import os
-import sys
 
 import numpy as np
 import pytest
+from naive import (
+    WALL_BOTTOM,
+    WALL_LEFT,
+    WALL_RIGHT,
+    WALL_TOP,
+    _all_pair_times,
+    naive_run,
+    pair_time,
+)
 
-sys.path.insert(0, os.path.dirname(__file__))
-from naive import (WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP,  # noqa: E402
-                   _all_pair_times, naive_run, pair_time)
+import engine as eng
 
 TOL = 1e-9
 
@@ -360,11 +363,6 @@ def test_naive_many_disks_conserve_energy_and_never_overlap(boundary):
 
 @pytest.fixture(scope="module")
 def engine():
-    try:
-        import engine as eng
-        from engine import simulate  # noqa: F401  (run() imports it lazily)
-    except ImportError as exc:  # the fast engine is being written
-        pytest.skip(f"engine not importable yet: {exc}")
     return eng
 
 
@@ -384,12 +382,9 @@ def _engine_samples(engine, case, times, engine_opts=None, **physics):
 
 
 def _counter(counters, name):
-    """A named counter from an on_sample ``counters`` record (mapping or attribute), or None."""
-    if counters is None:
-        return None
-    if isinstance(counters, dict):
-        return counters.get(name)
-    return getattr(counters, name, None)
+    """A named counter from an on_sample ``counters`` record (a mapping); it must be there."""
+    assert name in counters, f"on_sample counters lack {name!r}: {sorted(counters)}"
+    return counters[name]
 
 
 def _masses_case(seed, n, boundary):
@@ -481,9 +476,7 @@ def test_engine_matches_naive(engine, name, kw, n_events, physics):
         if case["boundary"] == "periodic":
             assert np.all((st.x >= 0) & (st.x < W) & (st.y >= 0) & (st.y < H)), where
         for cname in ("pp_collisions", "wall_collisions"):
-            c = _counter(counters, cname)
-            if c is not None:
-                assert int(c) == ref[cname], f"{where}: {cname}"
+            assert int(_counter(counters, cname)) == ref[cname], f"{where}: {cname}"
 
     ref = _naive(case, t_end=T, max_events=GUARD_EVENTS, **physics)
     assert res.state.time == T

@@ -17,6 +17,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -88,9 +89,35 @@ def test_every_figure_and_dataset(project):
     import xarray as xr
 
     out = _outdir(project)
+    cfg = yaml.safe_load((project / "config" / "quick.yaml").read_text())
     for rel in MERGED:
         with xr.open_dataset(out / rel) as ds:
             assert len(ds.data_vars) > 0, rel
+    # each merged file holds what its config asked for: the members, the sweep values, the
+    # sizes, and results that a run (not an empty default) wrote
+    with xr.open_dataset(out / "gas/gas.nc") as ds:
+        assert ds.sizes["member"] == cfg["gas"]["members"]
+        assert ds.sizes["particle"] == cfg["gas"]["params"]["n"]
+        assert np.all(np.isfinite(ds.speed.values) & (ds.speed.values > 0))
+        k = ds["mean_collisions_final"].values if "mean_collisions_final" in ds else \
+            ds.attrs["mean_collisions_final"]
+        assert np.all(np.asarray(k) >= cfg["gas"]["params"]["mean_collisions"])
+    with xr.open_dataset(out / "mixture/mixture.nc") as ds:
+        assert ds.sizes["member"] == cfg["mixture"]["members"]
+        assert np.all(ds.mean_energy.values > 0)
+    with xr.open_dataset(out / "energy_decay/energy_decay.nc") as ds:
+        assert ds.sizes["time"] == cfg["energy_decay"]["params"]["samples"]
+        assert float(ds.time.values[-1]) == cfg["energy_decay"]["params"]["t_end"]
+        assert ds.sizes["member"] == cfg["energy_decay"]["members"]
+    with xr.open_dataset(out / "scattering/scattering.nc") as ds:
+        assert ds.sizes["b"] == cfg["scattering"]["b_inside"] + len(cfg["scattering"]["b_beyond"])
+        assert np.all(np.abs(ds.theta.values - ds.theta_two_body.values) < 1e-12)
+    for sweep in ("mass_ratio", "radius_ratio", "xi"):
+        with xr.open_dataset(out / f"crater/{sweep.split('_')[0]}_sweep.nc") as ds:
+            assert ds[sweep].values.tolist() == cfg["crater"]["sweeps"][sweep]
+            assert ds.sizes["member"] == cfg["crater"]["members"]
+            size = ds.crater_size.values
+            assert np.all((size >= 0) & (size <= 1)) and np.nanmax(size) > 0
     for name in FIGURES:
         png = out / "figures" / f"{name}.png"
         assert png.stat().st_size > 10_000, png

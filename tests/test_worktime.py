@@ -9,6 +9,7 @@ Carlo evaluation of the collision integral.
 
 from __future__ import annotations
 
+import json
 import math
 import subprocess
 import sys
@@ -145,7 +146,7 @@ def test_ks_uniform():
 
 def test_bad_sizes_refused():
     assert cli_main(["worktime", "--sizes", '{"gas": {"memberz": 3}}']) == 2
-    assert W.main(["--experiments", "gas,nope"]) == 2
+    assert cli_main(["worktime", "--experiments", "gas,nope"]) == 2
 
 
 # ----------------------------------------------------------------------------- quick report
@@ -164,16 +165,27 @@ def test_quick_report_writes_three_files(report):
 
 
 def test_dataset_has_documented_variables(report):
+    import engine
+
     ds = report["ds"]
     for v in DOCUMENTED:
         assert v in ds, v
-        assert "units" in ds[v].attrs and "long_name" in ds[v].attrs, v
+        assert ds[v].attrs["units"] and ds[v].attrs["long_name"], v
+        if ds[v].dtype.kind == "f":                     # every measured error is a number
+            assert np.isfinite(ds[v].values).any(), v
     a = ds.attrs
     assert a["quick"] == 1
     for e in W.EXPERIMENTS:
         assert a[f"seed_{e}"] == W.SEED + W.SEED_OFFSETS.get(e, 0)
-    for k in ("engine_version", "engine_source_hash", "git_commit", "created", "sizes"):
-        assert k in a
+    assert a["engine_version"] == engine.__version__
+    assert a["engine_source_hash"] == engine.source_hash()
+    assert json.loads(a["sizes"]) == W.resolve_sizes(quick=True)
+    # the knob values are the quick sizes', and every error has them as its dimension
+    sz = W.resolve_sizes(quick=True)
+    assert ds.gas_K.values.tolist() == sz["gas"]["K"]
+    assert ds.haff_N.values.tolist() == sz["haff"]["N"]
+    assert ds.crater_tc.values.tolist() == sz["crater"]["tc"]
+    assert ds.gas_ks.dims[0] == "gas_K"
     # wall seconds positive and finite where the errors are
     for v in ds.data_vars:
         if v.endswith("wall_seconds"):
@@ -208,13 +220,50 @@ def test_scattering_matches_two_body_law(report):
     assert np.all(ds.scat_max_error_exact.values > 1e-7)
 
 
-def test_haff_and_crater_sane(report):
+#: deviation of ⟨T⟩ from Haff's law over t ≤ 3τ at φ = 0.1 that Enskog's theory leaves out
+#: (velocity correlations), measured at the full sizes (8 members, N = 300 … 10⁴): 6 % at
+#: ξ = 0.9, 10 % at ξ = 0.8; one point more for that measurement's own error
+HAFF_SYSTEMATIC = {0.9: 0.07, 0.8: 0.11}
+#: the Maxwellian approximation's floor for γ = T_heavy/T_light (Garzó & Dufty), measured at
+#: the full sizes: within 0.7 % at ξ = 0.9, 2.6–3.8 % at ξ = 0.8
+GD_SYSTEMATIC = {0.9: 0.01, 0.8: 0.04}
+
+
+def test_haff_law_within_its_known_deviation(report):
     ds = report["ds"]
     r = ds.haff_T_ratio.values
     assert np.allclose(r[..., 0], 1.0, atol=1e-12)       # T0 = 1 exactly at t = 0
-    assert np.all(np.abs(r - 1.0) < 0.5)                  # Haff's law to tens of per cent
-    assert np.all(ds.hcs_gamma.values > 1.0)               # heavy disks hotter
-    assert np.all(np.abs(ds.haff_omega_ratio.values - 1.0) < 0.03)   # Enskog at xi = 1
+    for a, xi in enumerate(ds.haff_xi.values):
+        dev = ds.haff_deviation_few.values[a]
+        noise = ds.haff_noise.values[a]                   # max standard error over t
+        assert np.all(dev < HAFF_SYSTEMATIC[float(xi)] + 3 * noise), (xi, dev, noise)
+        # T falls more slowly than the law (the sign of the deviation), at the largest N
+        t = ds.haff_t.values
+        late = (t > 1.0) & (t <= 3.0)
+        assert r[a, -1, late].mean() > 1.0, (xi, r[a, -1])
+    # at ξ = 1 the collision frequency is Enskog's with Henderson's g(σ), to 4 standard errors
+    om, om_sem = ds.haff_omega_ratio.values, ds.haff_omega_ratio_sem.values
+    assert np.all(np.abs(om - 1.0) < 0.005 + 4 * om_sem), (om, om_sem)
+
+
+def test_mixture_cooling_matches_garzo_dufty(report):
+    ds = report["ds"]
+    for a, xi in enumerate(ds.hcs_xi.values):
+        gamma_th = float(ds.hcs_gamma_theory.values[a])
+        assert gamma_th == pytest.approx(theory.hcs_temperature_ratio(1.0, 4.0, 0.5, xi),
+                                         rel=1e-14)
+        err = ds.hcs_rel_error.values[a]
+        rel_sem = ds.hcs_gamma_sem.values[a] / ds.hcs_gamma.values[a]
+        assert np.allclose(err, np.abs(ds.hcs_gamma.values[a] / gamma_th - 1.0), rtol=1e-12)
+        assert np.all(err < GD_SYSTEMATIC[float(xi)] + 3 * rel_sem), (xi, err, rel_sem)
+        assert np.all(ds.hcs_gamma.values[a] > 1.0)       # heavy disks hotter
+
+
+def test_crater_stop_reasons(report):
+    ds = report["ds"]
+    k = json.loads(ds.attrs["sizes"])["crater"]["tc_members"]
     reasons = dict(zip(ds.crater_tc.values, ds.crater_tc_stop_reasons.values))
-    assert "inelastic_collapse" in reasons[0.0] or "energy_fraction" in reasons[0.0]
-    assert "energy_fraction" in reasons[1e-6]
+    # without the TC model every member collapses; with t_c ≥ 1e-7 every one runs down
+    assert reasons[0.0] == f"inelastic_collapse:{k}"
+    for tc in (1e-7, 1e-6, 1e-4):
+        assert reasons[tc] == f"energy_fraction:{k}"
