@@ -37,8 +37,11 @@ QUICK = {1, 6, 7}
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--warm-cache", action="store_true",
-                    help="use the project's numba cache (compile time is then load time)")
+    ap.add_argument(
+        "--warm-cache",
+        action="store_true",
+        help="use the project's numba cache (compile time is then load time)",
+    )
     ap.add_argument("--quick", action="store_true", help="only the two target cases and one more")
     args = ap.parse_args(argv)
 
@@ -56,8 +59,10 @@ def main(argv=None) -> int:
     print(f"first call ({what}): rsa + check {t_rsa:.2f} s, dense {t_dense:.2f} s")
     print(f"{args.repeat} runs per case (seeds 1..{args.repeat}); times in seconds\n")
 
-    head = (f"{'case':<24} {'N':>7} {'phi':>6} {'method':>6} {'median':>8} {'min':>8} "
-            f"{'max':>8} {'target':>7}  work (median)")
+    head = (
+        f"{'case':<24} {'N':>7} {'phi':>6} {'method':>6} {'median':>8} {'min':>8} "
+        f"{'max':>8} {'target':>7}  work (median)"
+    )
     print(head)
     print("-" * len(head))
     for k, (label, n, phi, region, method, opts, target) in enumerate(CASES):
@@ -66,16 +71,18 @@ def main(argv=None) -> int:
         times, work = [], []
         for seed in range(1, args.repeat + 1):
             t = time.perf_counter()
-            _, attrs = packing.make_packing(n, phi, region, method, seed, time_budget=600,
-                                            **opts)
+            _, attrs = packing.make_packing(n, phi, region, method, seed, time_budget=600, **opts)
             times.append(time.perf_counter() - t)
             work.append(attrs.get("rsa_trials", attrs.get("dense_fire_steps")))
         unit = "trials" if method == "rsa" else "FIRE steps"
         tgt = f"< {target:g}" if target else ""
         ok = "" if target is None else ("  ok" if statistics.median(times) < target else "  SLOW")
-        print(f"{label:<24} {n:>7} {phi:>6.3g} {method:>6} {statistics.median(times):>8.3f} "
-              f"{min(times):>8.3f} {max(times):>8.3f} {tgt:>7}  "
-              f"{int(statistics.median(work))} {unit}{ok}", flush=True)
+        print(
+            f"{label:<24} {n:>7} {phi:>6.3g} {method:>6} {statistics.median(times):>8.3f} "
+            f"{min(times):>8.3f} {max(times):>8.3f} {tgt:>7}  "
+            f"{int(statistics.median(work))} {unit}{ok}",
+            flush=True,
+        )
     return 0
 
 

@@ -69,17 +69,23 @@ def main(argv=None):
 
     t = time.perf_counter()
     first = run(lattice(100, 0.1), max_events=10)
-    print(f"compile (or cache load): {first.compile_seconds:.2f} s "
-          f"(first call {time.perf_counter() - t:.2f} s)\n")
+    print(
+        f"compile (or cache load): {first.compile_seconds:.2f} s "
+        f"(first call {time.perf_counter() - t:.2f} s)\n"
+    )
 
     sizes = [int(float(s)) for s in args.sizes.split(",")]
     rows = []
-    systems = [(f"periodic phi={phi}", n, lambda n=n, phi=phi: lattice(n, phi))
-               for phi in (0.01, 0.3) for n in sizes]
-    systems.append(("seed gas, walls", 1000,
-                    lambda: lattice(1000, 0, boundary="walls", r=0.001)))
-    print(f"{'system':<20} {'N':>8} {'collisions/s':>13} {'coll/CPU s':>13} {'cost vs 1e4':>11} "
-          f"{'events/coll':>11} {'bytes/disk':>10} {'cells':>11}")
+    systems = [
+        (f"periodic phi={phi}", n, lambda n=n, phi=phi: lattice(n, phi))
+        for phi in (0.01, 0.3)
+        for n in sizes
+    ]
+    systems.append(("seed gas, walls", 1000, lambda: lattice(1000, 0, boundary="walls", r=0.001)))
+    print(
+        f"{'system':<20} {'N':>8} {'collisions/s':>13} {'coll/CPU s':>13} {'cost vs 1e4':>11} "
+        f"{'events/coll':>11} {'bytes/disk':>10} {'cells':>11}"
+    )
     ref = {}
     for name, n, make in systems:
         ncoll = max(10**6, 5 * n) // (10 if args.quick else 1)
@@ -89,8 +95,10 @@ def main(argv=None):
         rows.append((name, n, rate, cpu_rate, epc, mem, res.cells))
     for name, n, rate, cpu_rate, epc, mem, cells in rows:
         rel = ref.get(name, float("nan")) / cpu_rate
-        print(f"{name:<20} {n:>8d} {rate:>13.3e} {cpu_rate:>13.3e} {rel:>11.2f} {epc:>11.2f} "
-              f"{mem:>10.0f} {cells[0]:>5d}x{cells[1]:<5d}")
+        print(
+            f"{name:<20} {n:>8d} {rate:>13.3e} {cpu_rate:>13.3e} {rel:>11.2f} {epc:>11.2f} "
+            f"{mem:>10.0f} {cells[0]:>5d}x{cells[1]:<5d}"
+        )
     sys.stdout.flush()
 
 

@@ -32,9 +32,20 @@ HERE = Path(__file__).resolve().parents[1]
 BASELINE_FILE = Path("/tmp/coord/baseline_ref")
 
 #: attributes that measure time or identify the run, not its numbers
-IGNORED_ATTRS = {"wall_seconds", "compile_seconds", "created", "git_commit",
-                 "engine_source_hash", "engine_source", "history", "load_average",
-                 "cpu_count", "platform", "python_version", "numpy_version"}
+IGNORED_ATTRS = {
+    "wall_seconds",
+    "compile_seconds",
+    "created",
+    "git_commit",
+    "engine_source_hash",
+    "engine_source",
+    "history",
+    "load_average",
+    "cpu_count",
+    "platform",
+    "python_version",
+    "numpy_version",
+}
 #: attributes naming the module that wrote the file (the move renamed them)
 RENAMED_ATTRS = {"source", "made_by"}
 
@@ -75,10 +86,36 @@ def produce(tree: Path, work: Path, numba_dir: Path) -> list[Path]:
         out.append(f)
     old = (tree / "engine" / "worktime.py").exists()  # the layout before the move
     wt, st = work / "report_worktime.nc", work / "report_stability.nc"
-    _run([py, "-m", "engine.worktime" if old else "engine", *([] if old else ["worktime"]),
-          "--quick", "--out-nc", str(wt), "--bed-cache", "beds"], tree, work, env)
-    _run([py, "-m", "engine.stability" if old else "engine", *([] if old else ["stability"]),
-          "--quick", "--out-nc", str(st)], tree, work, env)
+    _run(
+        [
+            py,
+            "-m",
+            "engine.worktime" if old else "engine",
+            *([] if old else ["worktime"]),
+            "--quick",
+            "--out-nc",
+            str(wt),
+            "--bed-cache",
+            "beds",
+        ],
+        tree,
+        work,
+        env,
+    )
+    _run(
+        [
+            py,
+            "-m",
+            "engine.stability" if old else "engine",
+            *([] if old else ["stability"]),
+            "--quick",
+            "--out-nc",
+            str(st),
+        ],
+        tree,
+        work,
+        env,
+    )
     out += [wt, st]
     out += sorted((work / "beds").glob("*.nc"))
     return out
@@ -106,8 +143,10 @@ def compare(fa: Path, fb: Path, allow: dict) -> list[tuple[str, str, str]]:
     import xarray as xr
 
     rows = []
-    with xr.open_dataset(fa, decode_times=False, mask_and_scale=False) as a, \
-            xr.open_dataset(fb, decode_times=False, mask_and_scale=False) as b:
+    with (
+        xr.open_dataset(fa, decode_times=False, mask_and_scale=False) as a,
+        xr.open_dataset(fb, decode_times=False, mask_and_scale=False) as b,
+    ):
         names = sorted(set(a.variables) | set(b.variables))
         for v in names:
             if v not in a.variables or v not in b.variables:
@@ -118,14 +157,22 @@ def compare(fa: Path, fb: Path, allow: dict) -> list[tuple[str, str, str]]:
             xa, xb = a[v].values, b[v].values
             if not _same_bits(xa, xb):
                 rel = _rel(xa, xb) if xa.dtype.kind in "fiu" and xa.shape == xb.shape else None
-                detail = f"max rel diff {rel:.3g}" if rel is not None else \
-                    f"{xa.dtype}{xa.shape} vs {xb.dtype}{xb.shape}"
+                detail = (
+                    f"max rel diff {rel:.3g}"
+                    if rel is not None
+                    else f"{xa.dtype}{xa.shape} vs {xb.dtype}{xb.shape}"
+                )
                 ok = v in allow and rel is not None and rel <= allow[v]
                 rows.append((f"var {v}", "allowed" if ok else "DIFFERENT", detail))
             for k in sorted(set(a[v].attrs) | set(b[v].attrs)):
                 if not _ignored(k) and not _same_attr(a[v].attrs.get(k), b[v].attrs.get(k)):
-                    rows.append((f"var {v} attr {k}", "DIFFERENT",
-                                 f"{a[v].attrs.get(k)!r} vs {b[v].attrs.get(k)!r}"))
+                    rows.append(
+                        (
+                            f"var {v} attr {k}",
+                            "DIFFERENT",
+                            f"{a[v].attrs.get(k)!r} vs {b[v].attrs.get(k)!r}",
+                        )
+                    )
         for k in sorted(set(a.attrs) | set(b.attrs)):
             if _ignored(k):
                 continue
@@ -160,18 +207,26 @@ def main(argv=None) -> int:
     try:
         for ref_name, tree in trees.values():
             if ref_name is not None:
-                subprocess.run(["git", "-C", str(HERE), "worktree", "add", "--detach", str(tree),
-                                ref_name], check=True, capture_output=True)
+                subprocess.run(
+                    ["git", "-C", str(HERE), "worktree", "add", "--detach", str(tree), ref_name],
+                    check=True,
+                    capture_output=True,
+                )
                 made.append(tree)
         new_tree = trees["new"][1] if args.new else HERE
-        print(f"reference {ref}; new {args.new or 'this working tree'} ({new_tree}); outputs "
-              f"under {base}", flush=True)
+        print(
+            f"reference {ref}; new {args.new or 'this working tree'} ({new_tree}); outputs "
+            f"under {base}",
+            flush=True,
+        )
         fa = produce(trees["ref"][1], base / "ref_out", base / "numba_ref")
         fb = produce(new_tree, base / "new_out", base / "numba_new")
     finally:
         for tree in made:
-            subprocess.run(["git", "-C", str(HERE), "worktree", "remove", "--force", str(tree)],
-                           capture_output=True)
+            subprocess.run(
+                ["git", "-C", str(HERE), "worktree", "remove", "--force", str(tree)],
+                capture_output=True,
+            )
     names_a = {f.name: f for f in fa}
     names_b = {f.name: f for f in fb}
     bad = 0
@@ -187,9 +242,11 @@ def main(argv=None) -> int:
         for what, status, detail in rows:
             print(f"{name:<58} {what:<34} {status:<10} {detail}")
             bad += status == "DIFFERENT"
-    print(f"\n{len(names_b)} files, {bad} differences (ignored attributes: those measuring "
-          f"seconds, {', '.join(sorted(IGNORED_ATTRS))}; module names: "
-          f"{', '.join(sorted(RENAMED_ATTRS))})")
+    print(
+        f"\n{len(names_b)} files, {bad} differences (ignored attributes: those measuring "
+        f"seconds, {', '.join(sorted(IGNORED_ATTRS))}; module names: "
+        f"{', '.join(sorted(RENAMED_ATTRS))})"
+    )
     return 1 if bad else 0
 
 

@@ -91,9 +91,11 @@ def plan_grid(radius, box_width, box_height, boundary, cell_factor=None, use_gri
     nx = max(1, int(box_width // w))
     ny = max(1, int(box_height // w))
     if boundary == "periodic" and (nx < 3 or ny < 3):
-        raise InputError(f"periodic box {box_width:g} x {box_height:g} is too small for disks "
-                         f"of diameter {d_small:g}: a periodic box must be at least 3 "
-                         f"diameters wide")
+        raise InputError(
+            f"periodic box {box_width:g} x {box_height:g} is too small for disks "
+            f"of diameter {d_small:g}: a periodic box must be at least 3 "
+            f"diameters wide"
+        )
     return True, nx, ny, large
 
 
@@ -130,6 +132,7 @@ def list_remove(head, lnk, c, i):
 
 
 # ============================================================================= counting sort
+
 
 @njit(cache=True)
 def cell_index(v, v0, inv_w, nc):
@@ -213,6 +216,7 @@ def plan_cells(region, dmax, n):
 
 
 # ============================================================================= pair search
+
 
 @njit(cache=True, inline="always")
 def _q(x, y, r, i, j, W, H, periodic):
@@ -375,5 +379,9 @@ def first_overlap(x, y, radius, W, H, periodic, tol):
 def outside(x, y, radius, region, tol):
     """Mask of the disks that stick out of ``region`` (XA, XB, YC, YD) by more than ``tol``."""
     xa, xb, yc, yd = region
-    return ((x - radius < xa - tol) | (x + radius > xb + tol) | (y - radius < yc - tol)
-            | (y + radius > yd + tol))
+    return (
+        (x - radius < xa - tol)
+        | (x + radius > xb + tol)
+        | (y - radius < yc - tol)
+        | (y + radius > yd + tol)
+    )

@@ -99,8 +99,23 @@ def wall_times(x, y, vx, vy, r, W, H):
     return t
 
 
-def naive_run(x, y, vx, vy, radius, mass, *, box=(1.0, 1.0), boundary="walls",
-              xi=1.0, xi_wall=None, tc=0.0, t_end=None, max_events=None, time=0.0):
+def naive_run(
+    x,
+    y,
+    vx,
+    vy,
+    radius,
+    mass,
+    *,
+    box=(1.0, 1.0),
+    boundary="walls",
+    xi=1.0,
+    xi_wall=None,
+    tc=0.0,
+    t_end=None,
+    max_events=None,
+    time=0.0,
+):
     """Run the reference simulation.
 
     Stops at ``t_end`` (all disks advanced exactly to it), after ``max_events`` events, or when
@@ -224,5 +239,14 @@ def naive_run(x, y, vx, vy, radius, mass, *, box=(1.0, 1.0), boundary="walls",
             wall += 1
             events.append((float(t), "wall", i, w))
 
-    return dict(x=x.copy(), y=y.copy(), vx=vx.copy(), vy=vy.copy(), time=float(t), events=events,
-                collisions=collisions, pp_collisions=pp, wall_collisions=wall)
+    return dict(
+        x=x.copy(),
+        y=y.copy(),
+        vx=vx.copy(),
+        vy=vy.copy(),
+        time=float(t),
+        events=events,
+        collisions=collisions,
+        pp_collisions=pp,
+        wall_collisions=wall,
+    )

@@ -34,10 +34,12 @@ def lattice_state(n, phi, seed, boundary="periodic", v0=1.0, jitter=0.2):
 
 # --------------------------------------------------------------------------- scattering
 
+
 def scatter(b, m1=1e6, r1=0.1, r2=0.001, m2=1.0):
     R = r1 + r2
-    st = make_state([0.0, -(R + 0.05)], [0.0, b], [0.0, 1.0], [0.0, 0.0], [r1, r2], [m1, m2],
-                    boundary="open")
+    st = make_state(
+        [0.0, -(R + 0.05)], [0.0, b], [0.0, 1.0], [0.0, 0.0], [r1, r2], [m1, m2], boundary="open"
+    )
     res = run(st, max_events=100)
     assert res.stop_reason == "no_events"
     vx, vy = res.state.vx[1], res.state.vy[1]
@@ -81,6 +83,7 @@ def test_scattering_misses_beyond_contact(b):
 
 
 # --------------------------------------------------------------------------- conservation
+
 
 def test_energy_conserved_over_a_million_collisions():
     st = lattice_state(1000, 0.3, 1)
@@ -143,6 +146,7 @@ def test_inelastic_energy_bookkeeping():
 
 # --------------------------------------------------------------------------- time control
 
+
 def test_until_time_is_exact_and_continuations_agree():
     st = lattice_state(300, 0.2, 8, boundary="walls")
     a = run(st, until_time=0.05)
@@ -172,8 +176,14 @@ def test_large_disk_among_small_ones_keeps_out_of_grid():
     x, y = np.append(x[keep], 0.5), np.append(y[keep], 0.5)
     n = x.size
     r = np.append(base.radius[keep], R)
-    st = make_state(x, y, np.append(base.vx[keep], 0.0), np.append(base.vy[keep], 0.0), r,
-                    np.append(np.ones(n - 1), 25.0))
+    st = make_state(
+        x,
+        y,
+        np.append(base.vx[keep], 0.0),
+        np.append(base.vy[keep], 0.0),
+        r,
+        np.append(np.ones(n - 1), 25.0),
+    )
     res = run(st, until_pp_collisions=50_000)
     nx, ny, nlarge = res.cells
     assert nlarge == 1 and nx > 10
@@ -183,6 +193,7 @@ def test_large_disk_among_small_ones_keeps_out_of_grid():
 
 
 # --------------------------------------------------------------------------- bad input
+
 
 @pytest.fixture(scope="module")
 def good_file(tmp_path_factory):
@@ -208,8 +219,9 @@ def _modified(src, dst, **changes):
 
 
 def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "engine", *map(str, args)], capture_output=True,
-                          text=True)
+    return subprocess.run(
+        [sys.executable, "-m", "engine", *map(str, args)], capture_output=True, text=True
+    )
 
 
 BAD_FILES = {
@@ -237,12 +249,19 @@ def test_bad_state_file_is_refused(case, good_file, tmp_path):
     assert not out.exists() and list(tmp_path.iterdir()) == [bad]
 
 
-@pytest.mark.parametrize("opts", [
-    ["--xi", "1.5", "--until-time", "1"], ["--xi", "-0.1", "--until-time", "1"],
-    ["--xi-wall", "2", "--until-time", "1"], ["--tc", "-1", "--until-time", "1"],
-    ["--bogus", "--until-time", "1"], [], ["--until-energy-fraction", "0.5"],
-    ["--xi", "nan", "--until-time", "1"],
-])
+@pytest.mark.parametrize(
+    "opts",
+    [
+        ["--xi", "1.5", "--until-time", "1"],
+        ["--xi", "-0.1", "--until-time", "1"],
+        ["--xi-wall", "2", "--until-time", "1"],
+        ["--tc", "-1", "--until-time", "1"],
+        ["--bogus", "--until-time", "1"],
+        [],
+        ["--until-energy-fraction", "0.5"],
+        ["--xi", "nan", "--until-time", "1"],
+    ],
+)
 def test_bad_options_are_refused(opts, good_file, tmp_path):
     out = tmp_path / "out.nc"
     p = _cli("run", "--init", good_file, "--out", out, *opts)
@@ -256,8 +275,15 @@ def test_cli_run_writes_a_state_file_that_continues(good_file, tmp_path):
     assert _cli("run", "--init", good_file, "--out", a, "--until-time", 0.1).returncode == 0
     assert _cli("run", "--init", a, "--out", b, "--until-mean-collisions", 2).returncode == 0
     with netCDF4.Dataset(b) as ds:
-        for k in ("events", "pp_collisions", "wall_collisions", "energy_initial",
-                  "energy_final", "wall_seconds", "stop_reason"):
+        for k in (
+            "events",
+            "pp_collisions",
+            "wall_collisions",
+            "energy_initial",
+            "energy_final",
+            "wall_seconds",
+            "stop_reason",
+        ):
             assert k in ds.ncattrs()
         assert ds.stop_reason == "mean_collisions"
         assert "collisions" in ds.variables

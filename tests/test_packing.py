@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 
 from engine import __version__, packing, read_state, theory, write_state
+from engine.errors import InputError
 from engine.packing import cache as packing_cache
 from engine.packing.cache import read_attrs
-from engine.errors import InputError
 
 
 def pair_ratio_brute(x, y, r):
@@ -40,22 +40,25 @@ def assert_valid(st, region, phi=None, box=(1.0, 1.0)):
     assert np.all(st.y - st.radius >= -tol) and np.all(st.y + st.radius <= box[1] + tol)
     assert (st.box_width, st.box_height) == box
     if phi is not None:
-        got = np.pi * np.sum(st.radius ** 2) / ((xb - xa) * (yd - yc))
+        got = np.pi * np.sum(st.radius**2) / ((xb - xa) * (yd - yc))
         assert got == pytest.approx(phi, rel=1e-12, abs=0)
 
 
 def array_bytes(st):
-    return [getattr(st, k).tobytes() for k in ("x", "y", "vx", "vy", "radius", "mass",
-                                               "species")]
+    return [getattr(st, k).tobytes() for k in ("x", "y", "vx", "vy", "radius", "mass", "species")]
 
 
 # ----------------------------------------------------------------------------- placement
 
-@pytest.mark.parametrize("n, phi, region, opts", [
-    (800, 0.5, (0.0, 1.0, 0.0, 0.5), {}),
-    (400, 0.45, (0.2, 0.9, 0.1, 0.6), {"size_ratio": 1.4, "fraction_large": 0.3}),
-    (300, 0.3, (0.5, 2.0, 0.0, 1.0), {"box": (2.0, 1.0)}),
-])
+
+@pytest.mark.parametrize(
+    "n, phi, region, opts",
+    [
+        (800, 0.5, (0.0, 1.0, 0.0, 0.5), {}),
+        (400, 0.45, (0.2, 0.9, 0.1, 0.6), {"size_ratio": 1.4, "fraction_large": 0.3}),
+        (300, 0.3, (0.5, 2.0, 0.0, 1.0), {"box": (2.0, 1.0)}),
+    ],
+)
 def test_rsa_packing_valid(n, phi, region, opts):
     st, attrs = packing.make_packing(n, phi, region, "rsa", 3, **opts)
     assert st.n == n and attrs["method"] == "rsa"
@@ -95,12 +98,9 @@ def test_auto_method():
 
 
 def test_same_seed_same_arrays_different_seed_differs():
-    a, _ = packing.make_packing(300, 0.4, None, "rsa", 7, velocities="maxwell",
-                                mass_ratio=4.0)
-    b, _ = packing.make_packing(300, 0.4, None, "rsa", 7, velocities="maxwell",
-                                mass_ratio=4.0)
-    c, _ = packing.make_packing(300, 0.4, None, "rsa", 8, velocities="maxwell",
-                                mass_ratio=4.0)
+    a, _ = packing.make_packing(300, 0.4, None, "rsa", 7, velocities="maxwell", mass_ratio=4.0)
+    b, _ = packing.make_packing(300, 0.4, None, "rsa", 7, velocities="maxwell", mass_ratio=4.0)
+    c, _ = packing.make_packing(300, 0.4, None, "rsa", 8, velocities="maxwell", mass_ratio=4.0)
     assert array_bytes(a) == array_bytes(b)
     assert a.x.tobytes() != c.x.tobytes()
     # the positions do not depend on the velocity option (separate random streams)
@@ -133,6 +133,7 @@ def test_check_packing_matches_brute_force():
 
 # ----------------------------------------------------------------------------- velocities, species
 
+
 def test_velocities_rest_and_speed():
     st, _ = packing.make_packing(500, 0.2, None, "rsa", 1)
     assert np.all(st.vx == 0) and np.all(st.vy == 0)
@@ -150,9 +151,10 @@ def test_velocities_rest_and_speed():
 def test_maxwell_mean_energy_per_species():
     n = 4000
     kT = 1.7
-    st, _ = packing.make_packing(n, 0.2, None, "rsa", 2, velocities="maxwell", kT=kT,
-                                 mass_ratio=4.0, fraction_heavy=0.5)
-    e = 0.5 * st.mass * (st.vx ** 2 + st.vy ** 2)
+    st, _ = packing.make_packing(
+        n, 0.2, None, "rsa", 2, velocities="maxwell", kT=kT, mass_ratio=4.0, fraction_heavy=0.5
+    )
+    e = 0.5 * st.mass * (st.vx**2 + st.vy**2)
     # in 2D the energy of one disk is exponential with mean kT and std kT
     for sel in (np.ones(n, bool), st.species == 0, st.species == 1):
         m = sel.sum()
@@ -160,14 +162,12 @@ def test_maxwell_mean_energy_per_species():
 
 
 def test_species_masses_random_and_alternating():
-    st, attrs = packing.make_packing(501, 0.3, None, "rsa", 1, mass_ratio=4.0,
-                                     fraction_heavy=0.5)
+    st, attrs = packing.make_packing(501, 0.3, None, "rsa", 1, mass_ratio=4.0, fraction_heavy=0.5)
     heavy = st.species == 1
     assert heavy.sum() == round(0.5 * 501) == attrs["n_heavy"]
     assert np.all(st.mass[heavy] == 4.0) and np.all(st.mass[~heavy] == 1.0)
     assert not np.array_equal(np.flatnonzero(heavy) % 2, np.ones(heavy.sum()))
-    st, _ = packing.make_packing(500, 0.3, None, "rsa", 1, mass_ratio=4.0,
-                                 assign="alternating")
+    st, _ = packing.make_packing(500, 0.3, None, "rsa", 1, mass_ratio=4.0, assign="alternating")
     np.testing.assert_array_equal(st.species, np.arange(500) % 2)
     # sizes only: species marks the large disks
     st, _ = packing.make_packing(300, 0.3, None, "rsa", 1, size_ratio=1.4)
@@ -176,6 +176,7 @@ def test_species_masses_random_and_alternating():
 
 # ----------------------------------------------------------------------------- cache
 
+
 def test_packing_path_scheme_and_round_trip():
     p = packing.packing_path("results/packings", 1000, 0.5, (0, 1, 0, 0.5), "rsa", 1)
     assert p == Path("results/packings/n1000_phi0.5_region0-1-0-0.5_rsa_seed1.nc")
@@ -183,9 +184,20 @@ def test_packing_path_scheme_and_round_trip():
     assert p.name == "n300_phi0.8_region0-1-0-1_dense_seed2_sr1.4_fl0.5.nc"
     specs = [
         packing.packing_spec(1000, 0.003, None, "rsa", 1, mass_ratio=4, velocities="speed"),
-        packing.packing_spec(50, 0.123456789012, (0.00001, 1.5, 0.25, 0.75), "rsa", 9,
-                             box=(2.0, 1.0), size_ratio=1.4, fraction_large=0.25, mass=2.0,
-                             assign="alternating", velocities="maxwell", kT=0.1),
+        packing.packing_spec(
+            50,
+            0.123456789012,
+            (0.00001, 1.5, 0.25, 0.75),
+            "rsa",
+            9,
+            box=(2.0, 1.0),
+            size_ratio=1.4,
+            fraction_large=0.25,
+            mass=2.0,
+            assign="alternating",
+            velocities="maxwell",
+            kT=0.1,
+        ),
     ]
     assert specs[0].name == "n1000_phi0.003_region0-1-0-1_rsa_seed1_mr4_fh0.5_speed1.nc"
     for spec in specs:
@@ -229,6 +241,7 @@ def test_get_packing_refuses_foreign_file(tmp_path):
 
 # ----------------------------------------------------------------------------- crater
 
+
 def test_crater_bed_and_projectile(tmp_path):
     bed = packing.crater_bed(1000, seed=1, root=tmp_path)
     assert packing.crater_bed_path(1000, 1, tmp_path).exists()
@@ -253,22 +266,26 @@ def test_crater_bed_and_projectile(tmp_path):
 
 # ----------------------------------------------------------------------------- bad requests
 
-@pytest.mark.parametrize("args, kwargs, match", [
-    ((100, 0.53, None, "rsa"), {}, "method dense"),
-    ((100, 0.85, None, "dense"), {}, "beyond the dense method"),
-    ((100, 0.9, None, "auto"), {}, "beyond the dense method"),
-    ((100, 0.0), {}, "positive"),
-    ((100, -0.1), {}, "positive"),
-    ((0, 0.3), {}, "at least 1"),
-    ((100, 0.3, (0.0, 1.5, 0.0, 1.0)), {}, "not inside"),
-    ((100, 0.3, (0.5, 0.5, 0.0, 1.0)), {}, "empty"),
-    ((1, 0.8, None, "dense"), {}, "does not fit"),
-    ((10, 0.3, (0.0, 1.0, 0.0, 0.02)), {}, "does not fit"),
-    ((100, 0.3), {"velocities": "hot"}, "velocities"),
-    ((100, 0.3), {"size_ratio": 0.5}, "size_ratio"),
-    ((100, 0.3), {"mass_ratio": 4, "fraction_heavy": 1.5}, "fraction_heavy"),
-    ((100, 0.3), {"box": (0.0, 1.0)}, "box"),
-])
+
+@pytest.mark.parametrize(
+    "args, kwargs, match",
+    [
+        ((100, 0.53, None, "rsa"), {}, "method dense"),
+        ((100, 0.85, None, "dense"), {}, "beyond the dense method"),
+        ((100, 0.9, None, "auto"), {}, "beyond the dense method"),
+        ((100, 0.0), {}, "positive"),
+        ((100, -0.1), {}, "positive"),
+        ((0, 0.3), {}, "at least 1"),
+        ((100, 0.3, (0.0, 1.5, 0.0, 1.0)), {}, "not inside"),
+        ((100, 0.3, (0.5, 0.5, 0.0, 1.0)), {}, "empty"),
+        ((1, 0.8, None, "dense"), {}, "does not fit"),
+        ((10, 0.3, (0.0, 1.0, 0.0, 0.02)), {}, "does not fit"),
+        ((100, 0.3), {"velocities": "hot"}, "velocities"),
+        ((100, 0.3), {"size_ratio": 0.5}, "size_ratio"),
+        ((100, 0.3), {"mass_ratio": 4, "fraction_heavy": 1.5}, "fraction_heavy"),
+        ((100, 0.3), {"box": (0.0, 1.0)}, "box"),
+    ],
+)
 def test_bad_requests_fail_at_once(args, kwargs, match):
     with pytest.raises(InputError, match=match):
         packing.make_packing(*args, **kwargs)
@@ -290,19 +307,39 @@ def test_jammed_request_is_refused():
 
 # ----------------------------------------------------------------------------- command line
 
+
 def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "engine", *args], capture_output=True,
-                          text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "engine", *args], capture_output=True, text=True, timeout=300
+    )
 
 
 def test_cli_pack_and_bad_request(tmp_path):
     out = tmp_path / "gas.nc"
-    res = run_cli("pack", "--n", "300", "--phi", "0.4", "--region", "0,1,0,0.5", "--seed", "3",
-                  "--mass-ratio", "4", "--velocities", "speed", "--v0", "2", "--out", str(out))
+    res = run_cli(
+        "pack",
+        "--n",
+        "300",
+        "--phi",
+        "0.4",
+        "--region",
+        "0,1,0,0.5",
+        "--seed",
+        "3",
+        "--mass-ratio",
+        "4",
+        "--velocities",
+        "speed",
+        "--v0",
+        "2",
+        "--out",
+        str(out),
+    )
     assert res.returncode == 0, res.stderr
     st = read_state(out, check=False)
-    ref, _ = packing.make_packing(300, 0.4, (0, 1, 0, 0.5), "auto", 3, mass_ratio=4.0,
-                                  velocities="speed", v0=2.0)
+    ref, _ = packing.make_packing(
+        300, 0.4, (0, 1, 0, 0.5), "auto", 3, mass_ratio=4.0, velocities="speed", v0=2.0
+    )
     assert array_bytes(st) == array_bytes(ref)
 
     bad = tmp_path / "bad.nc"
@@ -315,13 +352,39 @@ def test_cli_pack_and_bad_request(tmp_path):
 
 def test_cli_crater_from_cache(tmp_path):
     out = tmp_path / "crater.nc"
-    res = run_cli("crater", "--n", "500", "--seed", "2", "--cache-root", str(tmp_path / "c"),
-                  "--mass", "25", "--radius-ratio", "5", "--v0", "5", "--out", str(out))
+    res = run_cli(
+        "crater",
+        "--n",
+        "500",
+        "--seed",
+        "2",
+        "--cache-root",
+        str(tmp_path / "c"),
+        "--mass",
+        "25",
+        "--radius-ratio",
+        "5",
+        "--v0",
+        "5",
+        "--out",
+        str(out),
+    )
     assert res.returncode == 0, res.stderr
     st = read_state(out, check=False)
     bed = read_state(packing.crater_bed_path(500, 2, tmp_path / "c"), check=False)
     assert st.n == 501 and array_bytes(bed)[0] == st.x[:-1].tobytes()
     assert st.radius[-1] == pytest.approx(5 * (4 * math.pi * 500) ** -0.5, rel=1e-14)
-    res = run_cli("crater", "--bed", str(out), "--mass", "25", "--radius-ratio", "5",
-                  "--v0", "5", "--out", str(tmp_path / "again.nc"))
+    res = run_cli(
+        "crater",
+        "--bed",
+        str(out),
+        "--mass",
+        "25",
+        "--radius-ratio",
+        "5",
+        "--v0",
+        "5",
+        "--out",
+        str(tmp_path / "again.nc"),
+    )
     assert res.returncode == 2 and res.stderr.count("\n") == 1  # bed has two radii now

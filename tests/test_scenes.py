@@ -16,8 +16,8 @@ import xarray as xr
 
 from engine import scenes
 from engine import theory as A
-from engine.scenes import merge
 from engine.errors import InputError
+from engine.scenes import merge
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -25,16 +25,39 @@ ROOT = Path(__file__).resolve().parents[1]
 DOCUMENTED = {
     "scattering": ({"theta", "theta_exact", "theta_two_body"}, {"b"}),
     "gas": ({"speed_initial", "speed", "kT"}, set()),
-    "mixture": ({"speed_initial", "speed", "particle_species", "species_mass", "mean_speed",
-                 "mean_energy", "kT"}, {"species"}),
-    "energy_decay": ({"mean_collisions", "mean_energy", "mean_energy_all", "species_mass"},
-                     {"time", "species"}),
+    "mixture": (
+        {
+            "speed_initial",
+            "speed",
+            "particle_species",
+            "species_mass",
+            "mean_speed",
+            "mean_energy",
+            "kT",
+        },
+        {"species"},
+    ),
+    "energy_decay": (
+        {"mean_collisions", "mean_energy", "mean_energy_all", "species_mass"},
+        {"time", "species"},
+    ),
     "crater": ({"x0", "y0", "x", "y", "radius", "is_projectile", "crater_size"}, set()),
 }
 CRATER_FRAMES = ({"frame_x", "frame_y"}, {"frame_time"})
-PROVENANCE = {"scene", "seed", "member", "seed_used", "engine_version", "engine_source_hash",
-              "git_commit", "wall_seconds", "events", "pp_collisions", "stop_reason",
-              "created"}
+PROVENANCE = {
+    "scene",
+    "seed",
+    "member",
+    "seed_used",
+    "engine_version",
+    "engine_source_hash",
+    "git_commit",
+    "wall_seconds",
+    "events",
+    "pp_collisions",
+    "stop_reason",
+    "created",
+}
 
 
 def _env():
@@ -44,8 +67,14 @@ def _env():
 
 
 def _cli(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "engine", *args], capture_output=True,
-                          text=True, cwd=cwd, env=_env(), timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "engine", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        env=_env(),
+        timeout=300,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -70,17 +99,23 @@ def check_file(ds, path, name, extra=((), ())):
     assert not missing
     assert {q.name for q in scenes.SCENES[name].params} <= set(back.attrs)
     assert back.attrs["scene"] == name
-    assert back.attrs["seed_used"] == scenes.member_seed(back.attrs["seed"],
-                                                         back.attrs["member"])
+    assert back.attrs["seed_used"] == scenes.member_seed(back.attrs["seed"], back.attrs["member"])
     return back
 
 
 # ----------------------------------------------------------------------------- parameters
 
+
 def test_parameters_defaults_and_parsing():
     p = scenes.resolve("crater")
-    assert (p["n"], p["mass_ratio"], p["radius_ratio"], p["v0"], p["xi"], p["energy_fraction"]) \
-        == (1000, 25.0, 5.0, 5.0, 0.5, 0.1)
+    assert (p["n"], p["mass_ratio"], p["radius_ratio"], p["v0"], p["xi"], p["energy_fraction"]) == (
+        1000,
+        25.0,
+        5.0,
+        5.0,
+        0.5,
+        0.1,
+    )
     assert scenes.resolve("gas")["n"] == 1000 and scenes.resolve("gas")["radius"] == 0.001
     assert scenes.resolve("scattering")["m1"] == 1e6
     p = scenes.parse_sets("scattering", ["b=0,0.05, 0.1", "m1=1e12"])
@@ -89,12 +124,14 @@ def test_parameters_defaults_and_parsing():
     assert scenes.parse_sets("crater", ["max_events=1e6"])["max_events"] == 1_000_000
     assert scenes.parse_sets("energy_decay", ["xi_wall=none"])["xi_wall"] is None
     assert scenes.parse_sets("energy_decay", ["xi_wall=0.7"])["xi_wall"] == 0.7
-    for sets, words in [(["nope=1"], "no parameter 'nope'"),
-                        (["n=2.5"], "must be an integer"),
-                        (["n=1"], "integer >= 2"),
-                        (["radius=-1"], "positive"),
-                        (["v0=nan"], "finite number"),
-                        (["n"], "key=value")]:
+    for sets, words in [
+        (["nope=1"], "no parameter 'nope'"),
+        (["n=2.5"], "must be an integer"),
+        (["n=1"], "integer >= 2"),
+        (["radius=-1"], "positive"),
+        (["v0=nan"], "finite number"),
+        (["n"], "key=value"),
+    ]:
         with pytest.raises(InputError, match=words):
             scenes.parse_sets("gas", sets)
     with pytest.raises(InputError, match="in \\[0, 1\\]"):
@@ -111,11 +148,17 @@ def test_member_seeds_are_distinct_and_reproducible():
 
 # ----------------------------------------------------------------------------- scattering
 
+
 def test_scattering_matches_two_body_law(tmp_path):
     R12 = 0.101
-    b = np.concatenate([[0.0], np.linspace(0.001, 0.1, 12), [R12 * (1 - 1e-6),
-                                                             R12 * (1 - 1e-9)],
-                        [R12 * (1 + 1e-9), 0.15]])
+    b = np.concatenate(
+        [
+            [0.0],
+            np.linspace(0.001, 0.1, 12),
+            [R12 * (1 - 1e-6), R12 * (1 - 1e-9)],
+            [R12 * (1 + 1e-9), 0.15],
+        ]
+    )
     ds = scenes.scattering(b=b)
     inside = b < R12
     err = np.abs(ds.theta.values - ds.theta_two_body.values)
@@ -138,6 +181,7 @@ def test_scattering_infinite_mass_limit():
 
 
 # ----------------------------------------------------------------------------- gas, mixture
+
 
 def test_gas_relaxes_to_2d_maxwell_boltzmann(tmp_path):
     ds = scenes.gas(n=1000, mean_collisions=20, member=1)
@@ -186,12 +230,14 @@ def test_mixture_equipartition(tmp_path):
 
 # ----------------------------------------------------------------------------- energy decay
 
+
 def test_energy_decay_inelastic_and_elastic(tmp_path):
     ds = scenes.energy_decay(n=300, xi=0.8, t_end=5.0, samples=11)
     e = ds.mean_energy_all.values
     assert ds.attrs["tc_used"] == 1e-8 and ds.attrs["xi_wall"] == 0.8
-    assert e[0] == pytest.approx(1.25) and list(ds.mean_energy.values[0]) == \
-        pytest.approx([0.5, 2.0])
+    assert e[0] == pytest.approx(1.25) and list(ds.mean_energy.values[0]) == pytest.approx(
+        [0.5, 2.0]
+    )
     assert np.all(np.diff(e) < 0) and e[-1] < 0.3 * e[0]
     assert np.all(np.diff(ds.mean_collisions.values) >= 0) and ds.mean_collisions.values[0] == 0
     # the mean over species, weighted by their counts (half and half), is the mean over all
@@ -210,6 +256,7 @@ def test_energy_decay_inelastic_and_elastic(tmp_path):
 
 # ----------------------------------------------------------------------------- crater
 
+
 def test_crater_size_counts_displaced_bed_disks(tmp_path, bed_root):
     ds = scenes.crater(n=200, bed_cache=bed_root)
     size = float(ds.crater_size)
@@ -218,8 +265,11 @@ def test_crater_size_counts_displaced_bed_disks(tmp_path, bed_root):
     nb = 200
     # the seed's definition, counted here disk by disk: moved more than 0.1 r from its start
     r = ds.radius.values[0]
-    moved = [math.sqrt((ds.x.values[i] - ds.x0.values[i]) ** 2
-                       + (ds.y.values[i] - ds.y0.values[i]) ** 2) > 0.1 * r for i in range(nb)]
+    moved = [
+        math.sqrt((ds.x.values[i] - ds.x0.values[i]) ** 2 + (ds.y.values[i] - ds.y0.values[i]) ** 2)
+        > 0.1 * r
+        for i in range(nb)
+    ]
     assert size == sum(moved) / nb
     # a 25-fold mass at 5 box lengths per time unit churns most of a 200-disk bed, not all
     assert 0.5 < size < 1.0
@@ -257,6 +307,7 @@ def test_crater_snapshots(tmp_path, bed_root):
 
 # ----------------------------------------------------------------------------- command line
 
+
 def test_cli_bad_set_exits_2_and_writes_nothing(tmp_path):
     out = tmp_path / "bad.nc"
     for sets in (["--set", "bogus=1"], ["--set", "n=many"], ["--set", "xi=2"]):
@@ -270,8 +321,17 @@ def test_cli_bad_set_exits_2_and_writes_nothing(tmp_path):
 
 def test_cli_scene_and_show(tmp_path):
     out = tmp_path / "s.nc"
-    r = _cli("scene", "scattering", "--set", "b=0,0.05,0.2", "--set", "member=2",
-             "--out", str(out), cwd=tmp_path)
+    r = _cli(
+        "scene",
+        "scattering",
+        "--set",
+        "b=0,0.05,0.2",
+        "--set",
+        "member=2",
+        "--out",
+        str(out),
+        cwd=tmp_path,
+    )
     assert r.returncode == 0, r.stderr
     ds = xr.load_dataset(out)
     assert ds.sizes["b"] == 3 and ds.attrs["member"] == 2
@@ -285,10 +345,12 @@ def test_cli_scene_and_show(tmp_path):
 def test_show_summaries(tmp_path, bed_root):
     from engine.io import to_netcdf
 
-    for name, kw, words in [("mixture", dict(n=100, mean_collisions=5), "heavy (m = 4)"),
-                            ("gas", dict(n=100, mean_collisions=5), "KS distance"),
-                            ("energy_decay", dict(n=100, t_end=1.0, samples=3), "<E>_light"),
-                            ("crater", dict(n=200, bed_cache=bed_root), "crater size")]:
+    for name, kw, words in [
+        ("mixture", dict(n=100, mean_collisions=5), "heavy (m = 4)"),
+        ("gas", dict(n=100, mean_collisions=5), "KS distance"),
+        ("energy_decay", dict(n=100, t_end=1.0, samples=3), "<E>_light"),
+        ("crater", dict(n=200, bed_cache=bed_root), "crater size"),
+    ]:
         p = tmp_path / f"{name}.nc"
         to_netcdf(scenes.run_scene(name, **kw), p)
         text = scenes.show(p)
@@ -296,6 +358,7 @@ def test_show_summaries(tmp_path, bed_root):
 
 
 # ----------------------------------------------------------------------------- merge
+
 
 def test_merge_members(tmp_path):
     paths = []
@@ -325,8 +388,7 @@ def test_merge_sweep_ragged_grid(tmp_path, bed_root):
     paths = []
     for mr, rr in [(10.0, 5.0), (25.0, 5.0), (25.0, 3.0)]:
         p = tmp_path / f"c_{mr}_{rr}.nc"
-        scenes.write_scene("crater", p, n=200, mass_ratio=mr, radius_ratio=rr,
-                           bed_cache=bed_root)
+        scenes.write_scene("crater", p, n=200, mass_ratio=mr, radius_ratio=rr, bed_cache=bed_root)
         paths.append(p)
     ds = merge.merge_sweep(paths, ["mass_ratio", "radius_ratio", "member"])
     assert ds.crater_size.dims == ("mass_ratio", "radius_ratio", "member")

@@ -1,4 +1,5 @@
-"""The engine's stiff and extreme cases (engine/reports/stability_cases.py), one test each, and the writers.
+"""The engine's stiff and extreme cases (engine/reports/stability_cases.py), one test each, and
+the writers.
 
 The suite runs in full (10^7 collisions for the energy drift) unless STABILITY_QUICK=1, which
 shrinks the long cases; the full suite takes about 20-60 s on two cores.
@@ -21,8 +22,10 @@ QUICK = os.environ.get("STABILITY_QUICK", "") not in ("", "0")
 
 
 def _message(rec: C.Record) -> str:
-    return (f"{rec.name}: worst {rec.metric} = {rec.worst:.3g} (threshold {rec.threshold:.3g}); "
-            f"stop {rec.stop_reason}; {rec.details}")
+    return (
+        f"{rec.name}: worst {rec.metric} = {rec.worst:.3g} (threshold {rec.threshold:.3g}); "
+        f"stop {rec.stop_reason}; {rec.details}"
+    )
 
 
 @pytest.mark.parametrize("name", list(C.CASES))
@@ -34,6 +37,7 @@ def test_case(name):
 
 
 # --------------------------------------------------------------------------- helpers
+
 
 def test_triangular_bed_has_the_asked_packing_and_no_overlap():
     st = C.triangular_bed(0.80, 32, 36, seed=3)
@@ -48,15 +52,29 @@ def test_triangular_bed_has_the_asked_packing_and_no_overlap():
 def test_max_overlap_measures_depth():
     from engine import make_state
 
-    st = make_state([0.3, 0.3 + 0.1 * (1 - 1e-10)], [0.5, 0.5], 0.0, 0.0, 0.05, 1.0,
-                    check=False)
+    st = make_state([0.3, 0.3 + 0.1 * (1 - 1e-10)], [0.5, 0.5], 0.0, 0.0, 0.05, 1.0, check=False)
     assert abs(C.max_overlap(st) - 1e-10) < 1e-15
     # across the periodic boundary, and a large disk against a small one
-    st = make_state([0.01, 0.99 + 1e-6], [0.5, 0.5], 0.0, 0.0, [0.01, 0.01], 1.0,
-                    boundary="periodic", check=False)
+    st = make_state(
+        [0.01, 0.99 + 1e-6],
+        [0.5, 0.5],
+        0.0,
+        0.0,
+        [0.01, 0.01],
+        1.0,
+        boundary="periodic",
+        check=False,
+    )
     assert abs(C.max_overlap(st) - 1e-6 / 0.02) < 1e-12
-    st = make_state([0.5, 0.5 + 0.2, 0.1, 0.1], [0.5, 0.5, 0.1, 0.15], 0.0, 0.0,
-                    [0.19, 0.011, 0.01, 0.01], 1.0, check=False)
+    st = make_state(
+        [0.5, 0.5 + 0.2, 0.1, 0.1],
+        [0.5, 0.5, 0.1, 0.15],
+        0.0,
+        0.0,
+        [0.19, 0.011, 0.01, 0.01],
+        1.0,
+        check=False,
+    )
     assert abs(C.max_overlap(st) - 0.001 / 0.201) < 1e-12
 
 
@@ -72,11 +90,12 @@ def test_exact_row_reference_knows_the_three_body_collapse_threshold():
 
 # --------------------------------------------------------------------------- writers
 
+
 def _fake_records():
-    return [C.Record("a", "checks a", 1e-12, 1e-10, "energy", 10, 5, 0.01, True, "time",
-                     "details a"),
-            C.Record("b|c", "checks | b", math.inf, 0.0, "stop", 0, 0, 0.0, False, "max_events",
-                     "")]
+    return [
+        C.Record("a", "checks a", 1e-12, 1e-10, "energy", 10, 5, 0.01, True, "time", "details a"),
+        C.Record("b|c", "checks | b", math.inf, 0.0, "stop", 0, 0, 0.0, False, "max_events", ""),
+    ]
 
 
 def test_writers_produce_files_that_reopen(tmp_path):
@@ -89,7 +108,7 @@ def test_writers_produce_files_that_reopen(tmp_path):
     S.write_netcdf(recs, nc)
     text = md.read_text()
     table = [ln for ln in text.splitlines() if ln.startswith("| ")]
-    assert len(table) == 1 + len(recs)                     # header + one row per case
+    assert len(table) == 1 + len(recs)  # header + one row per case
     assert all(ln.count(" | ") == table[0].count(" | ") for ln in table)
     assert "head_on" in text and "**NO**" in text
     with xr.open_dataset(nc) as ds:
@@ -105,9 +124,23 @@ def test_writers_produce_files_that_reopen(tmp_path):
 
 def test_command_line_writes_both_reports(tmp_path):
     md, nc = tmp_path / "s.md", tmp_path / "s.nc"
-    p = subprocess.run([sys.executable, "-m", "engine", "stability", "--out-md", md, "--out-nc", nc,
-                        "--quick", "--cases", "head_on,wall_contact_away"],
-                       capture_output=True, text=True)
+    p = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "engine",
+            "stability",
+            "--out-md",
+            md,
+            "--out-nc",
+            nc,
+            "--quick",
+            "--cases",
+            "head_on,wall_contact_away",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert p.returncode == 0, p.stderr
     assert md.exists() and nc.exists()
     assert "wall_contact_away" in md.read_text()

@@ -19,6 +19,7 @@ def _integrate(f, a, b, n=400_001):
 
 # ----------------------------------------------------------------------------- Maxwell–Boltzmann
 
+
 @pytest.mark.parametrize("m, kT", [(1.0, 0.5), (4.0, 1.25), (0.3, 7.0)])
 def test_mb_pdf_normalised_mean_and_energy(m, kT):
     top = 40.0 * math.sqrt(kT / m)  # exp(-800): the tail beyond is nothing
@@ -36,14 +37,16 @@ def test_mb_cdf_is_integral_of_pdf():
     v = np.linspace(0.0, 3.0, 31)
     for vk in v[1:]:
         assert float(A.mb_speed_cdf(vk, m, kT)) == pytest.approx(
-            _integrate(lambda s: A.mb_speed_pdf(s, m, kT), 0.0, vk, 100_001), abs=1e-9)
+            _integrate(lambda s: A.mb_speed_pdf(s, m, kT), 0.0, vk, 100_001), abs=1e-9
+        )
     assert float(A.mb_speed_cdf(0.0, m, kT)) == 0.0
     assert float(A.mb_speed_cdf(-1.0, m, kT)) == 0.0
     assert float(A.mb_speed_pdf(-1.0, m, kT)) == 0.0
     assert float(A.mb_speed_cdf(1e3, m, kT)) == 1.0
     # the median of the Rayleigh law: F = 1/2 at v = sqrt(2 ln 2 kT/m)
-    assert float(A.mb_speed_cdf(math.sqrt(2 * math.log(2) * kT / m), m, kT)) == \
-        pytest.approx(0.5, rel=1e-14)
+    assert float(A.mb_speed_cdf(math.sqrt(2 * math.log(2) * kT / m), m, kT)) == pytest.approx(
+        0.5, rel=1e-14
+    )
     # small v keeps its digits: F ≈ m v²/2kT
     assert float(A.mb_speed_cdf(1e-9, 1.0, 1.0)) == pytest.approx(5e-19, rel=1e-9)
 
@@ -65,6 +68,7 @@ def test_temperature_is_energy_per_disk():
 
 
 # ----------------------------------------------------------------------------- KS distance
+
 
 def test_ks_small_for_sample_of_the_law_large_for_another():
     rng = np.random.default_rng(12345)
@@ -92,13 +96,14 @@ def test_ks_exact_values():
 
 def test_ks_pvalue_known_points():
     # Kolmogorov's law: P(√n D > 1.358) = 0.05, P(√n D > 1.628) = 0.01 (large n)
-    n = 10 ** 8
+    n = 10**8
     assert A.ks_pvalue(1.3581 / math.sqrt(n), n) == pytest.approx(0.05, abs=2e-4)
     assert A.ks_pvalue(1.6276 / math.sqrt(n), n) == pytest.approx(0.01, abs=1e-4)
     assert A.ks_pvalue(0.0, n) == 1.0
 
 
 # ----------------------------------------------------------------------------- scattering
+
 
 def test_theta_exact():
     R = 0.101
@@ -142,6 +147,7 @@ def test_scattering_angle():
 
 # ----------------------------------------------------------------------------- crater, species
 
+
 def test_crater_size_counts_displacements_beyond_a_tenth_radius():
     r = 0.01
     x0 = np.zeros(4)
@@ -164,8 +170,9 @@ def test_species_means():
     mv, me, sv, se, n = A.species_means(m, vx, vy, sp)
     assert np.allclose(mv, [2.0, 1.0])
     assert np.allclose(me, [(0.5 + 4.5) / 2, (0.5 + 4.5) / 2])
-    assert np.allclose(sv, [np.std([1, 3], ddof=1) / math.sqrt(2), np.std([0.5, 1.5], ddof=1)
-                            / math.sqrt(2)])
+    assert np.allclose(
+        sv, [np.std([1, 3], ddof=1) / math.sqrt(2), np.std([0.5, 1.5], ddof=1) / math.sqrt(2)]
+    )
     assert np.allclose(se, [np.std([0.5, 4.5], ddof=1) / math.sqrt(2)] * 2)
     assert list(n) == [2, 2]
     mv, me, _, _, n = A.species_means(m[:2], vx[:2], vy[:2], sp[:2], nspecies=2)

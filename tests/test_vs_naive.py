@@ -21,6 +21,8 @@ import math
 
 import numpy as np
 import pytest
+
+import engine as eng
 from naive import (
     WALL_BOTTOM,
     WALL_LEFT,
@@ -31,12 +33,11 @@ from naive import (
     pair_time,
 )
 
-import engine as eng
-
 TOL = 1e-9
 
 
 # ============================================================================ helpers
+
 
 def random_disks(rng, radii, box=(1.0, 1.0), boundary="walls", gap=1e-6, max_tries=100_000):
     """Place disks of the given radii at random without overlap (largest first).
@@ -75,8 +76,9 @@ def random_disks(rng, radii, box=(1.0, 1.0), boundary="walls", gap=1e-6, max_tri
     return x, y
 
 
-def make_case(seed, n, *, radius=0.03, radii=None, masses=None, box=(1.0, 1.0),
-              boundary="walls", speed=1.0):
+def make_case(
+    seed, n, *, radius=0.03, radii=None, masses=None, box=(1.0, 1.0), boundary="walls", speed=1.0
+):
     """A random system: dict of x, y, vx, vy, radius, mass, box, boundary."""
     rng = np.random.default_rng(seed)
     r = np.full(n, radius) if radii is None else np.asarray(radii, dtype=np.float64)
@@ -88,8 +90,17 @@ def make_case(seed, n, *, radius=0.03, radii=None, masses=None, box=(1.0, 1.0),
 
 def _naive(case, **kw):
     c = dict(case)
-    return naive_run(c.pop("x"), c.pop("y"), c.pop("vx"), c.pop("vy"), c.pop("radius"),
-                     c.pop("mass"), box=c.pop("box"), boundary=c.pop("boundary"), **kw)
+    return naive_run(
+        c.pop("x"),
+        c.pop("y"),
+        c.pop("vx"),
+        c.pop("vy"),
+        c.pop("radius"),
+        c.pop("mass"),
+        box=c.pop("box"),
+        boundary=c.pop("boundary"),
+        **kw,
+    )
 
 
 def _horizon(case, n_events, n_samples=4, **physics):
@@ -134,8 +145,13 @@ def chaos_divergence(case, T, seeds=(0, 1), **physics):
         if case["boundary"] == "periodic":
             c2["x"] = np.mod(c2["x"], W)
         b = _naive(c2, t_end=T, max_events=GUARD_EVENTS, **physics)
-        worst = max(worst, _diff(a["x"], b["x"], L[0]), _diff(a["y"], b["y"], L[1]),
-                    _diff(a["vx"], b["vx"]), _diff(a["vy"], b["vy"]))
+        worst = max(
+            worst,
+            _diff(a["x"], b["x"], L[0]),
+            _diff(a["y"], b["y"], L[1]),
+            _diff(a["vx"], b["vx"]),
+            _diff(a["vy"], b["vy"]),
+        )
     return worst
 
 
@@ -160,16 +176,18 @@ def elastic_flags(events, n, tc):
 
 # ============================================================================ the reference itself
 
+
 def test_pair_time_formula():
     # head-on: gap 0.4 - 0.1 closed at relative speed 2
     assert pair_time(0.4, 0.0, -2.0, 0.0, 0.1) == pytest.approx(0.15, rel=1e-15)
-    assert pair_time(0.4, 0.0, 2.0, 0.0, 0.1) == math.inf          # receding
-    assert pair_time(0.4, 0.5, -1.0, 0.0, 0.1) == math.inf         # passes by
-    assert pair_time(0.099, 0.0, -1.0, 0.0, 0.1) == 0.0            # overlap while approaching
+    assert pair_time(0.4, 0.0, 2.0, 0.0, 0.1) == math.inf  # receding
+    assert pair_time(0.4, 0.5, -1.0, 0.0, 0.1) == math.inf  # passes by
+    assert pair_time(0.099, 0.0, -1.0, 0.0, 0.1) == 0.0  # overlap while approaching
     # grazing: impact parameter b, contact when the x-distance is sqrt(sigma^2 - b^2)
     sig, bb, d0 = 0.1, 0.06, 1.0
-    assert pair_time(d0, bb, -1.0, 0.0, sig) == pytest.approx(d0 - math.sqrt(sig**2 - bb**2),
-                                                             rel=1e-14)
+    assert pair_time(d0, bb, -1.0, 0.0, sig) == pytest.approx(
+        d0 - math.sqrt(sig**2 - bb**2), rel=1e-14
+    )
     rng = np.random.default_rng(5)
     dx, dy, dvx, dvy = rng.normal(size=(4, 500))
     sig = np.full(500, 0.3)
@@ -197,8 +215,17 @@ def test_naive_head_on_equal_masses_exchange_velocities():
 @pytest.mark.parametrize("e", [1.0, 0.5, 0.0])
 def test_naive_head_on_unequal_masses(e):
     m1, m2, u1, u2 = 1.0, 7.0, 1.0, -0.25
-    out = naive_run([0.2, 0.6], [0.5, 0.5], [u1, u2], [0.0, 0.0], [0.05, 0.1], [m1, m2],
-                    boundary="open", xi=e, t_end=0.4)
+    out = naive_run(
+        [0.2, 0.6],
+        [0.5, 0.5],
+        [u1, u2],
+        [0.0, 0.0],
+        [0.05, 0.1],
+        [m1, m2],
+        boundary="open",
+        xi=e,
+        t_end=0.4,
+    )
     v1 = ((m1 - e * m2) * u1 + (1 + e) * m2 * u2) / (m1 + m2)
     v2 = ((m2 - e * m1) * u2 + (1 + e) * m1 * u1) / (m1 + m2)
     np.testing.assert_allclose(out["vx"], [v1, v2], rtol=0, atol=1e-15)
@@ -209,9 +236,10 @@ def test_naive_oblique_collision_conserves_momentum_and_loses_the_right_energy()
     e = 0.6
     m = np.array([1.0, 3.0])
     vx0, vy0 = np.array([1.0, -0.2]), np.array([0.1, 0.0])
-    out = naive_run([0.2, 0.5], [0.5, 0.46], vx0, vy0, [0.05, 0.08], m, boundary="open",
-                    xi=e, max_events=1)
-    (t, kind, i, j), = out["events"]
+    out = naive_run(
+        [0.2, 0.5], [0.5, 0.46], vx0, vy0, [0.05, 0.08], m, boundary="open", xi=e, max_events=1
+    )
+    ((t, kind, i, j),) = out["events"]
     assert kind == "pair"
     # momentum
     np.testing.assert_allclose(np.sum(m * out["vx"]), np.sum(m * vx0), atol=1e-15)
@@ -278,15 +306,35 @@ def test_naive_tc_model_pair_after_wall():
     # with tc = 0.25 the pair collision is elastic, with tc = 0.15 it is not.
     e = 0.5
     for tc, e_pair in ((0.25, 1.0), (0.15, e)):
-        out = naive_run([0.2, 0.5], [0.5, 0.5], [-1.0, 0.0], [0.0, 0.0], 0.1, 1.0,
-                        xi=e, xi_wall=1.0, tc=tc, max_events=2)
+        out = naive_run(
+            [0.2, 0.5],
+            [0.5, 0.5],
+            [-1.0, 0.0],
+            [0.0, 0.0],
+            0.1,
+            1.0,
+            xi=e,
+            xi_wall=1.0,
+            tc=tc,
+            max_events=2,
+        )
         kinds = [ev[1] for ev in out["events"]]
         assert kinds == ["wall", "pair"]
         assert out["events"][1][0] == pytest.approx(0.3, rel=1e-14)
         np.testing.assert_allclose(out["vx"], [(1 - e_pair) / 2, (1 + e_pair) / 2], atol=1e-15)
     # the same with the roles of i and j swapped: the recent collider is the second disk
-    out = naive_run([0.5, 0.2], [0.5, 0.5], [0.0, -1.0], [0.0, 0.0], 0.1, 1.0,
-                    xi=e, xi_wall=1.0, tc=0.25, max_events=2)
+    out = naive_run(
+        [0.5, 0.2],
+        [0.5, 0.5],
+        [0.0, -1.0],
+        [0.0, 0.0],
+        0.1,
+        1.0,
+        xi=e,
+        xi_wall=1.0,
+        tc=0.25,
+        max_events=2,
+    )
     assert [ev[1:] for ev in out["events"]] == [("wall", 1, WALL_LEFT), ("pair", 0, 1)]
     np.testing.assert_allclose(out["vx"], [1.0, 0.0], atol=1e-15)
 
@@ -294,8 +342,9 @@ def test_naive_tc_model_pair_after_wall():
 def test_naive_periodic_collision_across_the_boundary():
     # disks at x = 0.1 and 0.9 moving apart meet across x = 0 at t = 0.05 and swap velocities;
     # at t = 0.1 they are back where they started, with the velocities reversed.
-    out = naive_run([0.1, 0.9], [0.5, 0.5], [-1.0, 1.0], [0.0, 0.0], 0.05, 1.0,
-                    boundary="periodic", t_end=0.1)
+    out = naive_run(
+        [0.1, 0.9], [0.5, 0.5], [-1.0, 1.0], [0.0, 0.0], 0.05, 1.0, boundary="periodic", t_end=0.1
+    )
     assert [ev[1:] for ev in out["events"]] == [("pair", 0, 1)]
     assert out["events"][0][0] == pytest.approx(0.05, rel=1e-14)
     np.testing.assert_allclose(out["x"], [0.1, 0.9], atol=1e-14)
@@ -311,20 +360,30 @@ def test_naive_periodic_collision_after_many_wraps():
     # in the unwrapped plane it misses the images 1 and 2 boxes to the right and meets the one
     # 3 boxes away, just before t = 3, when (t - 3)^2 + (0.1 t - 0.35)^2 = 0.1^2.  Nine
     # images alone would not see it from the start.
-    out = naive_run([0.5, 0.5], [0.5, 0.15], [0.0, 1.0], [0.0, 0.1], 0.05, 1.0,
-                    boundary="periodic", max_events=1)
+    out = naive_run(
+        [0.5, 0.5],
+        [0.5, 0.15],
+        [0.0, 1.0],
+        [0.0, 0.1],
+        0.05,
+        1.0,
+        boundary="periodic",
+        max_events=1,
+    )
     assert [ev[1:] for ev in out["events"]] == [("pair", 0, 1)]
     a, b, c = 1.01, -6.07, 9.1125  # (t - 3)^2 + (0.1 t - 0.35)^2 - 0.1^2 = a t^2 + b t + c
-    assert out["events"][0][0] == pytest.approx((-b - math.sqrt(b * b - 4 * a * c)) / (2 * a),
-                                                rel=1e-13)
+    assert out["events"][0][0] == pytest.approx(
+        (-b - math.sqrt(b * b - 4 * a * c)) / (2 * a), rel=1e-13
+    )
 
 
 def test_naive_open_runs_out_of_events():
     out = naive_run([0.0, 1.0], [0.0, 0.0], [1.0, -1.0], [0.0, 0.0], 0.1, 1.0, boundary="open")
     assert out["pp_collisions"] == 1
     assert out["time"] == pytest.approx(0.4, rel=1e-14)
-    out = naive_run([0.0, 1.0], [0.0, 0.0], [1.0, -1.0], [0.0, 0.0], 0.1, 1.0,
-                    boundary="open", t_end=3.0)
+    out = naive_run(
+        [0.0, 1.0], [0.0, 0.0], [1.0, -1.0], [0.0, 0.0], 0.1, 1.0, boundary="open", t_end=3.0
+    )
     np.testing.assert_allclose(out["x"], [-2.2, 3.2], atol=1e-14)  # turned at +-0.1, t = 0.4
 
 
@@ -361,6 +420,7 @@ def test_naive_many_disks_conserve_energy_and_never_overlap(boundary):
 
 # ============================================================================ engine vs reference
 
+
 @pytest.fixture(scope="module")
 def engine():
     return eng
@@ -368,16 +428,30 @@ def engine():
 
 def _engine_samples(engine, case, times, engine_opts=None, **physics):
     """Run the engine to times[-1], recording the state (copied) at every sample time."""
-    st = engine.make_state(case["x"], case["y"], case["vx"], case["vy"], case["radius"],
-                           case["mass"], box_width=case["box"][0], box_height=case["box"][1],
-                           boundary=case["boundary"])
+    st = engine.make_state(
+        case["x"],
+        case["y"],
+        case["vx"],
+        case["vy"],
+        case["radius"],
+        case["mass"],
+        box_width=case["box"][0],
+        box_height=case["box"][1],
+        boundary=case["boundary"],
+    )
     got = []
 
     def on_sample(t, state, counters):
         got.append((float(t), state.copy(), counters))
 
-    res = engine.run(st, until_time=times[-1], sample_times=list(times), on_sample=on_sample,
-                     **(engine_opts or {}), **physics)
+    res = engine.run(
+        st,
+        until_time=times[-1],
+        sample_times=list(times),
+        on_sample=on_sample,
+        **(engine_opts or {}),
+        **physics,
+    )
     return res, got
 
 
@@ -389,7 +463,7 @@ def _counter(counters, name):
 
 def _masses_case(seed, n, boundary):
     rng = np.random.default_rng(1000 + seed)
-    masses = 10.0 ** rng.uniform(0.0, 3.0, n)           # ratios up to 1e3
+    masses = 10.0 ** rng.uniform(0.0, 3.0, n)  # ratios up to 1e3
     radii = rng.uniform(0.04, 0.08, n)
     return dict(seed=seed, n=n, radii=radii, masses=masses, boundary=boundary)
 
@@ -416,15 +490,17 @@ CASES = [
     ("periodic-5", dict(seed=6, n=5, radius=0.14, boundary="periodic"), 20, {}),
     ("periodic-10", dict(seed=7, n=10, radius=0.09, boundary="periodic"), 30, {}),
     ("periodic-30", dict(seed=8, n=30, radius=0.055, boundary="periodic"), 80, {}),
-    ("periodic-rect", dict(seed=9, n=25, radius=0.06, box=(1.5, 0.8), boundary="periodic"),
-     60, {}),
+    ("periodic-rect", dict(seed=9, n=25, radius=0.06, box=(1.5, 0.8), boundary="periodic"), 60, {}),
     ("open-8", dict(seed=10, n=8, radius=0.08, boundary="open"), None, {}),
     ("xi0.7-walls", dict(seed=11, n=25, radius=0.06), 140, dict(xi=0.7, xi_wall=0.9)),
-    ("xi0.7-periodic", dict(seed=12, n=25, radius=0.06, boundary="periodic"), 80,
-     dict(xi=0.7)),
+    ("xi0.7-periodic", dict(seed=12, n=25, radius=0.06, boundary="periodic"), 80, dict(xi=0.7)),
     ("tc-walls", dict(seed=13, n=25, radius=0.06), 120, dict(xi=0.5, tc=0.05)),
-    ("tc-periodic", dict(seed=14, n=25, radius=0.06, boundary="periodic"), 80,
-     dict(xi=0.5, tc=0.03)),
+    (
+        "tc-periodic",
+        dict(seed=14, n=25, radius=0.06, boundary="periodic"),
+        80,
+        dict(xi=0.5, tc=0.03),
+    ),
     ("tc-wall-only", dict(seed=15, n=12, radius=0.08), 60, dict(xi=1.0, xi_wall=0.6, tc=0.2)),
     ("masses-walls", _masses_case(21, 20, "walls"), 30, {}),
     ("masses-periodic", _masses_case(22, 20, "periodic"), 30, {}),
@@ -444,9 +520,12 @@ CASES = [
 #: boxes holding fewer than ~10 disks (see test_engine_small_periodic_system_runs).
 #: The last two run the same systems as walls-40 and walls-20 with a finer grid (more cell
 #: crossings) and with no grid at all.
-ENGINE_OPTS = {"periodic-3": dict(cell_factor=0.3), "periodic-5": dict(cell_factor=0.3),
-               "walls-40-finegrid": dict(cell_factor=0.4),
-               "walls-20-nogrid": dict(use_grid=False)}
+ENGINE_OPTS = {
+    "periodic-3": dict(cell_factor=0.3),
+    "periodic-5": dict(cell_factor=0.3),
+    "walls-40-finegrid": dict(cell_factor=0.4),
+    "walls-20-nogrid": dict(use_grid=False),
+}
 
 
 @pytest.mark.parametrize("name,kw,n_events,physics", CASES, ids=[c[0] for c in CASES])
@@ -510,8 +589,9 @@ def test_engine_max_events_matches_naive(engine):
     # the engine's max_events counts every event it pops (cell crossings and stale entries
     # too), so the reference is compared at the time the engine stopped
     case = make_case(seed=31, n=15, radius=0.05)
-    st = engine.make_state(case["x"], case["y"], case["vx"], case["vy"], case["radius"],
-                           case["mass"], boundary="walls")
+    st = engine.make_state(
+        case["x"], case["y"], case["vx"], case["vy"], case["radius"], case["mass"], boundary="walls"
+    )
     res = engine.run(st, xi=0.8, max_events=57)
     assert res.stop_reason == "max_events" and int(res.events) == 57
     # a hair past the stop, in case the engine's last event is a collision: the reference's
@@ -527,17 +607,23 @@ def test_engine_max_events_matches_naive(engine):
 
 def test_engine_open_samples_after_the_last_event(engine):
     """Two disks scatter once at t = 0.4; samples after that are free flight."""
-    st = engine.make_state([0.0, 1.0], [0.0, 0.0], [1.0, -1.0], [0.0, 0.0], 0.1, 1.0,
-                           boundary="open")
+    st = engine.make_state(
+        [0.0, 1.0], [0.0, 0.0], [1.0, -1.0], [0.0, 0.0], 0.1, 1.0, boundary="open"
+    )
     got = []
-    res = engine.run(st, until_time=3.0, sample_times=[0.2, 0.5, 2.0, 3.0],
-                     on_sample=lambda t, s, c: got.append((t, s.x.copy(), c["pp_collisions"])))
+    res = engine.run(
+        st,
+        until_time=3.0,
+        sample_times=[0.2, 0.5, 2.0, 3.0],
+        on_sample=lambda t, s, c: got.append((t, s.x.copy(), c["pp_collisions"])),
+    )
     assert res.state.time == 3.0
     np.testing.assert_allclose(res.state.x, [-2.2, 3.2], atol=1e-14)
     assert [g[0] for g in got] == [0.2, 0.5, 2.0, 3.0]
     for t, x, pp in got:
-        ref = naive_run([0.0, 1.0], [0.0, 0.0], [1.0, -1.0], [0.0, 0.0], 0.1, 1.0,
-                        boundary="open", t_end=t)
+        ref = naive_run(
+            [0.0, 1.0], [0.0, 0.0], [1.0, -1.0], [0.0, 0.0], 0.1, 1.0, boundary="open", t_end=t
+        )
         np.testing.assert_allclose(x, ref["x"], atol=1e-14)
         assert pp == ref["pp_collisions"]
 
@@ -546,8 +632,15 @@ def test_engine_open_samples_after_the_last_event(engine):
 def test_engine_small_periodic_system_runs(engine, n):
     """A periodic box with a few small disks is a valid input and must run as is."""
     case = make_case(seed=40 + n, n=n, radius=0.01, boundary="periodic")
-    st = engine.make_state(case["x"], case["y"], case["vx"], case["vy"], case["radius"],
-                           case["mass"], boundary="periodic")
+    st = engine.make_state(
+        case["x"],
+        case["y"],
+        case["vx"],
+        case["vy"],
+        case["radius"],
+        case["mass"],
+        boundary="periodic",
+    )
     res = engine.run(st, until_time=0.5)
     ref = _naive(case, t_end=0.5)
     assert _diff(res.state.x, ref["x"], 1.0) < TOL and _diff(res.state.y, ref["y"], 1.0) < TOL

@@ -4,8 +4,9 @@ One run of ``snakemake --cores 2 --configfile config/quick.yaml`` (module fixtur
 every merged dataset and figure exists and reopens; a second run has nothing to do; a changed
 sweep value reruns only its point and what is downstream; a config that breaks the schema is
 refused with a message; the linter passes; a deleted sweep point is remade by exactly one job
-(last: it leaves the merged files out of date).  The engine is imported from the installed package and its numba cache is the
-project's (engine sets NUMBA_CACHE_DIR next to the package), so compilation is shared.
+(last: it leaves the merged files out of date).  The engine is imported from the installed
+package and its numba cache is the project's (engine sets NUMBA_CACHE_DIR next to the
+package), so compilation is shared.
 """
 
 from __future__ import annotations
@@ -24,11 +25,23 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 COPY = ("Snakefile", "workflow", "config", "profiles")
 
-MERGED = ["scattering/scattering.nc", "gas/gas.nc", "mixture/mixture.nc",
-          "energy_decay/energy_decay.nc", "crater/mass_sweep.nc", "crater/radius_sweep.nc",
-          "crater/xi_sweep.nc"]
-FIGURES = ["fig1_scattering", "fig2_gas_speeds", "fig3_mixture_speeds", "fig4_energy_decay",
-           "fig5_crater_bed", "fig6_crater_size"]
+MERGED = [
+    "scattering/scattering.nc",
+    "gas/gas.nc",
+    "mixture/mixture.nc",
+    "energy_decay/energy_decay.nc",
+    "crater/mass_sweep.nc",
+    "crater/radius_sweep.nc",
+    "crater/xi_sweep.nc",
+]
+FIGURES = [
+    "fig1_scattering",
+    "fig2_gas_speeds",
+    "fig3_mixture_speeds",
+    "fig4_energy_decay",
+    "fig5_crater_bed",
+    "fig6_crater_size",
+]
 
 
 def _env():
@@ -42,10 +55,16 @@ def _env():
 def snakemake(cwd, *args, extra_config=(), check=True, timeout=600):
     # --configfile takes several files in one go (a second --configfile would replace the
     # first): quick.yaml, then the overrides, merged over config/config.yaml
-    cmd = [sys.executable, "-m", "snakemake", "--configfile", "config/quick.yaml",
-           *map(str, extra_config), *args]
-    p = subprocess.run(cmd, cwd=cwd, env=_env(), capture_output=True, text=True,
-                       timeout=timeout)
+    cmd = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "--configfile",
+        "config/quick.yaml",
+        *map(str, extra_config),
+        *args,
+    ]
+    p = subprocess.run(cmd, cwd=cwd, env=_env(), capture_output=True, text=True, timeout=timeout)
     if check and p.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout}\n{p.stderr}")
     return p
@@ -54,8 +73,7 @@ def snakemake(cwd, *args, extra_config=(), check=True, timeout=600):
 def job_counts(p) -> dict:
     """{rule: count} from the "Job stats" table of a (dry) run; {} if nothing to be done."""
     text = p.stdout + p.stderr
-    m = re.search(r"Job stats:\s*\n\s*job\s+count\s*\n[-\s]+\n(.*?)\n\s*total\s+(\d+)", text,
-                  re.S)
+    m = re.search(r"Job stats:\s*\n\s*job\s+count\s*\n[-\s]+\n(.*?)\n\s*total\s+(\d+)", text, re.S)
     if not m:
         assert "Nothing to be done" in text, text
         return {}
@@ -99,8 +117,11 @@ def test_every_figure_and_dataset(project):
         assert ds.sizes["member"] == cfg["gas"]["members"]
         assert ds.sizes["particle"] == cfg["gas"]["params"]["n"]
         assert np.all(np.isfinite(ds.speed.values) & (ds.speed.values > 0))
-        k = ds["mean_collisions_final"].values if "mean_collisions_final" in ds else \
-            ds.attrs["mean_collisions_final"]
+        k = (
+            ds["mean_collisions_final"].values
+            if "mean_collisions_final" in ds
+            else ds.attrs["mean_collisions_final"]
+        )
         assert np.all(np.asarray(k) >= cfg["gas"]["params"]["mean_collisions"])
     with xr.open_dataset(out / "mixture/mixture.nc") as ds:
         assert ds.sizes["member"] == cfg["mixture"]["members"]
@@ -143,11 +164,14 @@ def test_changed_sweep_value_reruns_only_its_point(project, tmp_path):
     assert counts.get("merge_crater_sweep") == 1
 
 
-@pytest.mark.parametrize("bad, words", [
-    ({"gas": {"members": 0}}, "members"),
-    ({"crater": {"sweeps": {"mass_ratio": [1, -3]}}}, "mass_ratio"),
-    ({"gass": {"members": 3}}, "gass"),
-])
+@pytest.mark.parametrize(
+    "bad, words",
+    [
+        ({"gas": {"members": 0}}, "members"),
+        ({"crater": {"sweeps": {"mass_ratio": [1, -3]}}}, "mass_ratio"),
+        ({"gass": {"members": 3}}, "gass"),
+    ],
+)
 def test_bad_config_is_refused(project, tmp_path, bad, words):
     f = tmp_path / "bad.yaml"
     f.write_text(yaml.safe_dump(bad))
@@ -164,8 +188,7 @@ def test_lint(project):
 
 
 def test_deleted_sweep_point_reruns_one_job(project):
-    members = sorted(_outdir(project).glob("crater/mass_ratio~*/radius_ratio~*/xi~*/"
-                                           "member_*.nc"))
+    members = sorted(_outdir(project).glob("crater/mass_ratio~*/radius_ratio~*/xi~*/member_*.nc"))
     assert len(members) > 2
     target = members[len(members) // 2]
     rel = str(target.relative_to(project))
@@ -179,5 +202,4 @@ def test_deleted_sweep_point_reruns_one_job(project):
     # are left to do (this test comes last: it leaves the project out of date)
     downstream = job_counts(snakemake(project, "-n"))
     assert downstream and "crater_member" not in downstream
-    assert set(downstream) <= {"all", "merge_crater_sweep", "fig5_crater_bed",
-                               "fig6_crater_size"}
+    assert set(downstream) <= {"all", "merge_crater_sweep", "fig5_crater_bed", "fig6_crater_size"}

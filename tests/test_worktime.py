@@ -25,35 +25,78 @@ from engine.reports import worktime as W
 ROOT = Path(__file__).resolve().parents[1]
 
 DOCUMENTED = [
-    "scat_max_error_two_body", "scat_rms_error_two_body", "scat_max_error_exact",
-    "scat_rms_error_exact", "scat_curve_error", "scat_wall_seconds",
-    "gas_ks", "gas_ks_floor", "gas_wall_seconds", "gas_ks_ensemble", "gas_wall_seconds_ensemble",
-    "mix_ks", "mix_energy_ratio_error", "mix_energy_ratio_sem", "mix_wall_seconds",
-    "mix_ks_ensemble", "energy_rel_error", "energy_wall_seconds",
-    "haff_T_ratio", "haff_deviation_few", "haff_deviation_all", "haff_noise",
-    "haff_wall_seconds", "haff_tau", "haff_phi_scan_deviation", "haff_omega_ratio",
-    "hcs_gamma", "hcs_gamma_theory", "hcs_rel_error", "hcs_wall_seconds",
-    "crater_sem", "crater_wall_seconds", "crater_size_tc", "crater_tc_shift",
-    "crater_tc_wall_seconds", "crater_tc_stop_reasons",
+    "scat_max_error_two_body",
+    "scat_rms_error_two_body",
+    "scat_max_error_exact",
+    "scat_rms_error_exact",
+    "scat_curve_error",
+    "scat_wall_seconds",
+    "gas_ks",
+    "gas_ks_floor",
+    "gas_wall_seconds",
+    "gas_ks_ensemble",
+    "gas_wall_seconds_ensemble",
+    "mix_ks",
+    "mix_energy_ratio_error",
+    "mix_energy_ratio_sem",
+    "mix_wall_seconds",
+    "mix_ks_ensemble",
+    "energy_rel_error",
+    "energy_wall_seconds",
+    "haff_T_ratio",
+    "haff_deviation_few",
+    "haff_deviation_all",
+    "haff_noise",
+    "haff_wall_seconds",
+    "haff_tau",
+    "haff_phi_scan_deviation",
+    "haff_omega_ratio",
+    "hcs_gamma",
+    "hcs_gamma_theory",
+    "hcs_rel_error",
+    "hcs_wall_seconds",
+    "crater_sem",
+    "crater_wall_seconds",
+    "crater_size_tc",
+    "crater_tc_shift",
+    "crater_tc_wall_seconds",
+    "crater_tc_stop_reasons",
 ]
 
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     d = tmp_path_factory.mktemp("worktime")
-    paths = {"nc": d / "error_vs_runtime.nc", "md": d / "error_vs_runtime.md",
-             "png": d / "error_vs_runtime.png"}
-    cmd = [sys.executable, "-m", "engine", "worktime", "--quick", "--out-nc", str(paths["nc"]),
-           "--out-md", str(paths["md"]), "--out-png", str(paths["png"]),
-           "--bed-cache", str(d / "packings")]
+    paths = {
+        "nc": d / "error_vs_runtime.nc",
+        "md": d / "error_vs_runtime.md",
+        "png": d / "error_vs_runtime.png",
+    }
+    cmd = [
+        sys.executable,
+        "-m",
+        "engine",
+        "worktime",
+        "--quick",
+        "--out-nc",
+        str(paths["nc"]),
+        "--out-md",
+        str(paths["md"]),
+        "--out-png",
+        str(paths["png"]),
+        "--bed-cache",
+        str(d / "packings"),
+    ]
     p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stdout + p.stderr
     import xarray as xr
+
     paths["ds"] = xr.load_dataset(paths["nc"])
     return paths
 
 
 # ----------------------------------------------------------------------------- theory
+
 
 def test_haff_tau_against_numerical_integration():
     xi, N, phi, m, T0 = 0.8, 2000, 0.15, 1.7, 2.3
@@ -62,7 +105,7 @@ def test_haff_tau_against_numerical_integration():
     tau = theory.haff_tau(xi, N, sigma, phi, T0, m)
 
     def f(T):
-        return -B * T ** 1.5
+        return -B * T**1.5
 
     # classical RK4 on dT/dt = −B T^{3/2}, independent of the closed form
     t_end, steps = 5.0 * tau, 20000
@@ -93,7 +136,7 @@ def test_haff_rate_is_half_inelasticity_times_enskog_frequency():
 
 def test_henderson_contact_value_from_equation_of_state():
     phi = np.linspace(0.01, 0.6, 30)
-    Z = (1 + phi ** 2 / 8) / (1 - phi) ** 2
+    Z = (1 + phi**2 / 8) / (1 - phi) ** 2
     assert np.allclose(theory.henderson_g(phi), (Z - 1) / (2 * phi), rtol=1e-13)
 
 
@@ -103,8 +146,9 @@ def test_cooling_rates_limits():
     z = theory.cooling_rates([T, T], [m, m], [0.3, 0.7], a, n=2.0, sigma=0.5, chi=1.2)
     assert np.allclose(z, (1 - a * a) * 2.0 * 1.2 * 0.5 * math.sqrt(math.pi * T / m), rtol=1e-13)
     # elastic, equal temperatures: no cooling, whatever the masses
-    assert np.allclose(theory.cooling_rates([1.0, 1.0], [1.0, 4.0], [0.5, 0.5], 1.0), 0.0,
-                       atol=1e-14)
+    assert np.allclose(
+        theory.cooling_rates([1.0, 1.0], [1.0, 4.0], [0.5, 0.5], 1.0), 0.0, atol=1e-14
+    )
     g = theory.hcs_temperature_ratio(1.0, 4.0, 0.5, 0.8)
     z = theory.cooling_rates([1.0, g], [1.0, 4.0], [0.5, 0.5], 0.8)
     assert z[0] == pytest.approx(z[1], rel=1e-12)
@@ -133,7 +177,7 @@ def test_cooling_rates_against_monte_carlo_collision_integral():
             w = np.where(gn > 0, gn, 0.0)
             mu = m[j] / (m[i] + m[j])
             vi2 = vi - (mu * (1 + a) * gn)[:, None] * nv
-            dE = 0.5 * m[i] * (np.sum(vi2 ** 2, axis=1) - np.sum(vi ** 2, axis=1))
+            dE = 0.5 * m[i] * (np.sum(vi2**2, axis=1) - np.sum(vi**2, axis=1))
             z[i] -= x[j] * 2 * math.pi * np.mean(w * dE) / T[i]
     assert np.allclose(z, theory.cooling_rates(T, m, x, a), rtol=0.02)
 
@@ -150,6 +194,7 @@ def test_bad_sizes_refused():
 
 
 # ----------------------------------------------------------------------------- quick report
+
 
 def test_quick_report_writes_three_files(report):
     for k in ("nc", "md", "png"):
@@ -171,7 +216,7 @@ def test_dataset_has_documented_variables(report):
     for v in DOCUMENTED:
         assert v in ds, v
         assert ds[v].attrs["units"] and ds[v].attrs["long_name"], v
-        if ds[v].dtype.kind == "f":                     # every measured error is a number
+        if ds[v].dtype.kind == "f":  # every measured error is a number
             assert np.isfinite(ds[v].values).any(), v
     a = ds.attrs
     assert a["quick"] == 1
@@ -232,10 +277,10 @@ GD_SYSTEMATIC = {0.9: 0.01, 0.8: 0.04}
 def test_haff_law_within_its_known_deviation(report):
     ds = report["ds"]
     r = ds.haff_T_ratio.values
-    assert np.allclose(r[..., 0], 1.0, atol=1e-12)       # T0 = 1 exactly at t = 0
+    assert np.allclose(r[..., 0], 1.0, atol=1e-12)  # T0 = 1 exactly at t = 0
     for a, xi in enumerate(ds.haff_xi.values):
         dev = ds.haff_deviation_few.values[a]
-        noise = ds.haff_noise.values[a]                   # max standard error over t
+        noise = ds.haff_noise.values[a]  # max standard error over t
         assert np.all(dev < HAFF_SYSTEMATIC[float(xi)] + 3 * noise), (xi, dev, noise)
         # T falls more slowly than the law (the sign of the deviation), at the largest N
         t = ds.haff_t.values
@@ -250,13 +295,12 @@ def test_mixture_cooling_matches_garzo_dufty(report):
     ds = report["ds"]
     for a, xi in enumerate(ds.hcs_xi.values):
         gamma_th = float(ds.hcs_gamma_theory.values[a])
-        assert gamma_th == pytest.approx(theory.hcs_temperature_ratio(1.0, 4.0, 0.5, xi),
-                                         rel=1e-14)
+        assert gamma_th == pytest.approx(theory.hcs_temperature_ratio(1.0, 4.0, 0.5, xi), rel=1e-14)
         err = ds.hcs_rel_error.values[a]
         rel_sem = ds.hcs_gamma_sem.values[a] / ds.hcs_gamma.values[a]
         assert np.allclose(err, np.abs(ds.hcs_gamma.values[a] / gamma_th - 1.0), rtol=1e-12)
         assert np.all(err < GD_SYSTEMATIC[float(xi)] + 3 * rel_sem), (xi, err, rel_sem)
-        assert np.all(ds.hcs_gamma.values[a] > 1.0)       # heavy disks hotter
+        assert np.all(ds.hcs_gamma.values[a] > 1.0)  # heavy disks hotter
 
 
 def test_crater_stop_reasons(report):

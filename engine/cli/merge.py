@@ -3,22 +3,33 @@
 
 from __future__ import annotations
 
+
 def main(args) -> int:
     from ..scenes.merge import write_merged
+
     dims = None if args.dims is None else [d for d in args.dims.split(",") if d]
     ds = write_merged(args.inputs, args.out, dims=dims)
-    print(f"wrote {args.out}: {len(args.inputs)} files, dims "
-          + ", ".join(f"{d}={n}" for d, n in ds.sizes.items()))
+    print(
+        f"wrote {args.out}: {len(args.inputs)} files, dims "
+        + ", ".join(f"{d}={n}" for d, n in ds.sizes.items())
+    )
     return 0
 
 
 def register(subparsers) -> None:
-    m = subparsers.add_parser("merge", help="merge scene files (members or sweep points)",
-                              description="Merge scene files into one: along member (default) "
-                              "or along the parameters named by --dims (see engine/scenes/merge.py).")
+    m = subparsers.add_parser(
+        "merge",
+        help="merge scene files (members or sweep points)",
+        description="Merge scene files into one: along member (default) "
+        "or along the parameters named by --dims (see engine/scenes/merge.py).",
+    )
     m.add_argument("inputs", nargs="+", metavar="IN.nc")
     m.add_argument("--out", required=True, metavar="OUT.nc")
-    m.add_argument("--dims", default=None, metavar="P1,P2,...",
-                   help="parameters to merge along (default: member; empty: along the "
-                   "coordinates the files already have)")
+    m.add_argument(
+        "--dims",
+        default=None,
+        metavar="P1,P2,...",
+        help="parameters to merge along (default: member; empty: along the "
+        "coordinates the files already have)",
+    )
     m.set_defaults(func=main)

@@ -37,8 +37,9 @@ def register(sub):
     p.add_argument("--init", required=True, help="input state file (netCDF)")
     p.add_argument("--out", required=True, help="output state file (netCDF)")
     p.add_argument("--xi", type=_float, default=1.0, help="restitution of pair collisions")
-    p.add_argument("--xi-wall", type=_float, default=None, help="restitution of walls "
-                   "(default: --xi)")
+    p.add_argument(
+        "--xi-wall", type=_float, default=None, help="restitution of walls (default: --xi)"
+    )
     p.add_argument("--tc", type=_float, default=0.0, help="TC model contact time (0: off)")
     p.add_argument("--periodic", action="store_true", help="periodic box (overrides the file)")
     p.add_argument("--until-time", type=_float, default=None)
@@ -46,15 +47,19 @@ def register(sub):
     p.add_argument("--until-energy-fraction", type=_float, default=None)
     p.add_argument("--max-events", type=_count, default=None)
     p.add_argument("--cell-factor", type=_float, default=None, help="cell width / spacing")
-    p.add_argument("--progress", action="store_true", default=None,
-                   help="progress on stderr (default: when stderr is a terminal)")
+    p.add_argument(
+        "--progress",
+        action="store_true",
+        default=None,
+        help="progress on stderr (default: when stderr is a terminal)",
+    )
     p.set_defaults(func=main)
 
 
 def main(args) -> int:
     from .. import __version__, source_hash
-    from ..simulate import run
     from ..io import check_writable
+    from ..simulate import run
     from ..state import read_state, write_state
 
     check_writable(args.out)  # before any simulation: a bad --out costs nothing
@@ -62,13 +67,27 @@ def main(args) -> int:
     if args.periodic:
         st = st.replace(boundary="periodic")
     max_events = args.max_events
-    res = run(st, xi=args.xi, xi_wall=args.xi_wall, tc=args.tc, until_time=args.until_time,
-              until_mean_collisions=args.until_mean_collisions,
-              until_energy_fraction=args.until_energy_fraction, max_events=max_events,
-              cell_factor=args.cell_factor, progress=args.progress)
+    res = run(
+        st,
+        xi=args.xi,
+        xi_wall=args.xi_wall,
+        tc=args.tc,
+        until_time=args.until_time,
+        until_mean_collisions=args.until_mean_collisions,
+        until_energy_fraction=args.until_energy_fraction,
+        max_events=max_events,
+        cell_factor=args.cell_factor,
+        progress=args.progress,
+    )
     attrs = res.attrs()
-    attrs.update(xi=args.xi, xi_wall=args.xi if args.xi_wall is None else args.xi_wall,
-                 tc=args.tc, engine_version=__version__, engine_source_hash=source_hash(),
-                 init_file=str(args.init), time_initial=st.time)
+    attrs.update(
+        xi=args.xi,
+        xi_wall=args.xi if args.xi_wall is None else args.xi_wall,
+        tc=args.tc,
+        engine_version=__version__,
+        engine_source_hash=source_hash(),
+        init_file=str(args.init),
+        time_initial=st.time,
+    )
     write_state(args.out, res.state, extra_vars={"collisions": res.collisions}, attrs=attrs)
     return 0

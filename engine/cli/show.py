@@ -11,7 +11,10 @@ def main(args) -> int:
 
 
 def register(subparsers) -> None:
-    s = subparsers.add_parser("show", help="summarise a scene file",
-                              description="Print what made a scene file and its key results.")
+    s = subparsers.add_parser(
+        "show",
+        help="summarise a scene file",
+        description="Print what made a scene file and its key results.",
+    )
     s.add_argument("file", metavar="FILE.nc")
     s.set_defaults(func=main)

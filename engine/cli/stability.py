@@ -15,8 +15,11 @@ from ..reports import stability
 
 
 def register(sub) -> None:
-    p = sub.add_parser("stability", help="run the engine's stiff and extreme cases",
-                       description="Run the engine's stiff and extreme cases.")
+    p = sub.add_parser(
+        "stability",
+        help="run the engine's stiff and extreme cases",
+        description="Run the engine's stiff and extreme cases.",
+    )
     p.add_argument("--out-md", help="markdown table to write")
     p.add_argument("--out-nc", help="netCDF file (dimension case) to write")
     p.add_argument("--quick", action="store_true", help="shrink the long cases")

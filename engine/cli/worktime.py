@@ -1,4 +1,5 @@
-"""``python -m engine worktime``: the error-against-run-time report (:mod:`engine.reports.worktime`).
+"""``python -m engine worktime``: the error-against-run-time report
+(:mod:`engine.reports.worktime`).
 
     python -m engine worktime --out-nc results/reports/error_vs_runtime.nc \
         --out-md results/reports/error_vs_runtime.md \
@@ -14,21 +15,34 @@ from ..reports import worktime
 
 
 def register(sub) -> None:
-    p = sub.add_parser("worktime", help="error against run time of the experiments",
-                       description="Error against run time of the experiments "
-                       "(work-precision report).")
+    p = sub.add_parser(
+        "worktime",
+        help="error against run time of the experiments",
+        description="Error against run time of the experiments (work-precision report).",
+    )
     p.add_argument("--out-nc", help="netCDF file to write")
     p.add_argument("--out-md", help="markdown table to write")
     p.add_argument("--out-png", help="figure to write")
     p.add_argument("--quick", action="store_true", help="small sizes (tests, CI; ~30 s)")
-    p.add_argument("--sizes", default=None, metavar="JSON",
-                   help='overrides of the sizes, e.g. \'{"gas": {"members": 8}}\'')
-    p.add_argument("--seed", type=int, default=worktime.SEED,
-                   help=f"base seed (default {worktime.SEED})")
-    p.add_argument("--bed-cache", default="results/packings",
-                   help="folder of the cached crater beds (default results/packings)")
-    p.add_argument("--experiments", default=None,
-                   help="comma-separated subset of " + ",".join(worktime.EXPERIMENTS))
+    p.add_argument(
+        "--sizes",
+        default=None,
+        metavar="JSON",
+        help='overrides of the sizes, e.g. \'{"gas": {"members": 8}}\'',
+    )
+    p.add_argument(
+        "--seed", type=int, default=worktime.SEED, help=f"base seed (default {worktime.SEED})"
+    )
+    p.add_argument(
+        "--bed-cache",
+        default="results/packings",
+        help="folder of the cached crater beds (default results/packings)",
+    )
+    p.add_argument(
+        "--experiments",
+        default=None,
+        help="comma-separated subset of " + ",".join(worktime.EXPERIMENTS),
+    )
     p.set_defaults(func=main)
 
 
@@ -38,8 +52,9 @@ def main(a) -> int:
         exps = None if not a.experiments else [e for e in a.experiments.split(",") if e]
         for e in exps or []:
             if e not in worktime.EXPERIMENTS:
-                raise ValueError(f"unknown experiment {e!r}; known: "
-                                 f"{', '.join(worktime.EXPERIMENTS)}")
+                raise ValueError(
+                    f"unknown experiment {e!r}; known: {', '.join(worktime.EXPERIMENTS)}"
+                )
         worktime.resolve_sizes(a.quick, sizes)
     except ValueError as exc:
         raise InputError(str(exc)) from None

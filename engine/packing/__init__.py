@@ -103,17 +103,55 @@ A bad request exits with status 2 after one line ``error: ...`` and writes nothi
 from __future__ import annotations
 
 from .cache import get_packing, load_packing
-from .crater import CRATER_PHI, CRATER_POSITION, CRATER_REGION, add_projectile, crater_bed, crater_bed_path
+from .crater import (
+    CRATER_PHI,
+    CRATER_POSITION,
+    CRATER_REGION,
+    add_projectile,
+    crater_bed,
+    crater_bed_path,
+)
 from .fire import INFLATION, dense_positions
 from .make import check_packing, initial_velocities, make_packing
-from .request import (AUTO_RSA_PHI_MAX, DEFAULT_ROOT, DEFAULT_TIME_BUDGET, DENSE_PHI_MAX, RSA_PHI_MAX,
-    PackingSpec, bidisperse_radii, pack_cli_args, packing_path, packing_spec,
-    parse_packing_path)
+from .request import (
+    AUTO_RSA_PHI_MAX,
+    DEFAULT_ROOT,
+    DEFAULT_TIME_BUDGET,
+    DENSE_PHI_MAX,
+    RSA_PHI_MAX,
+    PackingSpec,
+    bidisperse_radii,
+    pack_cli_args,
+    packing_path,
+    packing_spec,
+    parse_packing_path,
+)
 from .rsa import rsa_positions
 
-__all__ = ["RSA_PHI_MAX", "DENSE_PHI_MAX", "AUTO_RSA_PHI_MAX", "INFLATION", "DEFAULT_ROOT",
-           "PackingSpec", "packing_spec", "packing_path", "parse_packing_path", "pack_cli_args",
-           "make_packing", "get_packing", "load_packing", "check_packing", "rsa_positions",
-           "dense_positions", "initial_velocities", "bidisperse_radii", "crater_bed",
-           "crater_bed_path", "add_projectile", "CRATER_PHI", "CRATER_POSITION",
-           "CRATER_REGION", "DEFAULT_TIME_BUDGET"]
+__all__ = [
+    "RSA_PHI_MAX",
+    "DENSE_PHI_MAX",
+    "AUTO_RSA_PHI_MAX",
+    "INFLATION",
+    "DEFAULT_ROOT",
+    "PackingSpec",
+    "packing_spec",
+    "packing_path",
+    "parse_packing_path",
+    "pack_cli_args",
+    "make_packing",
+    "get_packing",
+    "load_packing",
+    "check_packing",
+    "rsa_positions",
+    "dense_positions",
+    "initial_velocities",
+    "bidisperse_radii",
+    "crater_bed",
+    "crater_bed_path",
+    "add_projectile",
+    "CRATER_PHI",
+    "CRATER_POSITION",
+    "CRATER_REGION",
+    "DEFAULT_TIME_BUDGET",
+]

@@ -29,16 +29,30 @@ def load_packing(path, expect_name=None) -> State:
     st = read_state(path, check=False)
     attrs = read_attrs(path)
     if expect_name is not None and attrs.get("packing_name") != expect_name:
-        raise InputError(f"{path} exists but was not made by this request (its packing_name is "
-                         f"{attrs.get('packing_name')!r}): remove it and ask again")
-    region = tuple(float(v) for v in np.atleast_1d(attrs["region"])) if "region" in attrs \
+        raise InputError(
+            f"{path} exists but was not made by this request (its packing_name is "
+            f"{attrs.get('packing_name')!r}): remove it and ask again"
+        )
+    region = (
+        tuple(float(v) for v in np.atleast_1d(attrs["region"]))
+        if "region" in attrs
         else (0.0, st.box_width, 0.0, st.box_height)
+    )
     check_packing(st.x, st.y, st.radius, region, what=str(path))
     return st
 
 
-def get_packing(n, phi, region=None, method="auto", seed=0, *, root=DEFAULT_ROOT,
-                time_budget=DEFAULT_TIME_BUDGET, **options) -> State:
+def get_packing(
+    n,
+    phi,
+    region=None,
+    method="auto",
+    seed=0,
+    *,
+    root=DEFAULT_ROOT,
+    time_budget=DEFAULT_TIME_BUDGET,
+    **options,
+) -> State:
     """The packing of this request from the cache ``root``: made once, then loaded.
 
     If :func:`packing_path` exists it is read (and checked); otherwise the packing is made
@@ -48,8 +62,14 @@ def get_packing(n, phi, region=None, method="auto", seed=0, *, root=DEFAULT_ROOT
     path = spec.path(root)
     if path.exists():
         return load_packing(path, expect_name=spec.name)
-    st, attrs = make_packing(spec.n, spec.phi, spec.region, spec.method, spec.seed,
-                             time_budget=time_budget, **spec.options())
+    st, attrs = make_packing(
+        spec.n,
+        spec.phi,
+        spec.region,
+        spec.method,
+        spec.seed,
+        time_budget=time_budget,
+        **spec.options(),
+    )
     write_state(path, st, attrs=attrs)
     return st
-

@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import math
-
 import time
 
 import numpy as np
@@ -38,8 +37,7 @@ def _wall(h, r, rc):
 
 
 @njit(cache=True)
-def _soft_forces(x, y, rad, cf, x0, x1, y0, y1, wx, wy, nx, ny, start, order, cell, work,
-                 fx, fy):
+def _soft_forces(x, y, rad, cf, x0, x1, y0, y1, wx, wy, nx, ny, start, order, cell, work, fx, fy):
     """Harmonic soft-disk forces F = −∇U, U = Σ_pairs ½(σ_ij − d_ij)² + Σ_walls ½(r_i − h_i)².
 
     Returns (U, n_close, max |F_i|), n_close counting contacts (pairs and walls) with
@@ -109,8 +107,31 @@ def _soft_forces(x, y, rad, cf, x0, x1, y0, y1, wx, wy, nx, ny, start, order, ce
 
 
 @njit(cache=True)
-def _fire(x, y, vx, vy, fx, fy, rad, cf, x0, x1, y0, y1, wx, wy, nx, ny, start, order, cell,
-          work, fs, nsteps, ftol):
+def _fire(
+    x,
+    y,
+    vx,
+    vy,
+    fx,
+    fy,
+    rad,
+    cf,
+    x0,
+    x1,
+    y0,
+    y1,
+    wx,
+    wy,
+    nx,
+    ny,
+    start,
+    order,
+    cell,
+    work,
+    fs,
+    nsteps,
+    ftol,
+):
     """Up to ``nsteps`` FIRE steps (Bitzek et al. 2006) on the soft-disk energy.
 
     Each step: P = F·v; if P > 0, v ← (1 − α) v + α |v| F/|F| and, after more than N_min such
@@ -159,8 +180,9 @@ def _fire(x, y, vx, vy, fx, fy, rad, cf, x0, x1, y0, y1, wx, wy, nx, ny, start, 
             vy[i] += dt * fy[i]
             x[i] += dt * vx[i]
             y[i] += dt * vy[i]
-        energy, nclose, fmax = _soft_forces(x, y, rad, cf, x0, x1, y0, y1, wx, wy, nx, ny,
-                                            start, order, cell, work, fx, fy)
+        energy, nclose, fmax = _soft_forces(
+            x, y, rad, cf, x0, x1, y0, y1, wx, wy, nx, ny, start, order, cell, work, fx, fy
+        )
         steps += 1
         if nclose == 0:
             status = 1
@@ -175,9 +197,9 @@ def _fire(x, y, vx, vy, fx, fy, rad, cf, x0, x1, y0, y1, wx, wy, nx, ny, start, 
     return status, nclose, fmax, energy
 
 
-
-def dense_positions(radius, region, rng, time_budget=DEFAULT_TIME_BUDGET, t_start=None,
-                    inflation=INFLATION):
+def dense_positions(
+    radius, region, rng, time_budget=DEFAULT_TIME_BUDGET, t_start=None, inflation=INFLATION
+):
     """Dense random packing by FIRE minimisation of harmonic soft disks; see module doc.
 
     Radii are inflated by ``1 + inflation`` and the minimisation stops when no contact is
@@ -210,25 +232,48 @@ def dense_positions(radius, region, rng, time_budget=DEFAULT_TIME_BUDGET, t_star
         vx = np.zeros(n)
         vy = np.zeros(n)
         fs = np.array([_FIRE_DT0, _FIRE_ALPHA0, 0.0, 0.0])
-        _, nclose, _ = _soft_forces(x, y, rad, cf, xa, xb, yc, yd, wx, wy, nx, ny, start, order,
-                                    cell, work, fx, fy)
+        _, nclose, _ = _soft_forces(
+            x, y, rad, cf, xa, xb, yc, yd, wx, wy, nx, ny, start, order, cell, work, fx, fy
+        )
         status = 1 if nclose == 0 else 0
         while status == 0:
-            status, nclose, fmax, energy = _fire(x, y, vx, vy, fx, fy, rad, cf, xa, xb, yc, yd,
-                                                 wx, wy, nx, ny, start, order, cell, work,
-                                                 fs, chunk, ftol)
+            status, nclose, fmax, energy = _fire(
+                x,
+                y,
+                vx,
+                vy,
+                fx,
+                fy,
+                rad,
+                cf,
+                xa,
+                xb,
+                yc,
+                yd,
+                wx,
+                wy,
+                nx,
+                ny,
+                start,
+                order,
+                cell,
+                work,
+                fs,
+                chunk,
+                ftol,
+            )
             if status == 0 and time_left(t_start, time_budget) < 0:
                 raise InputError(
                     f"dense packing of {n} disks did not finish in {time_budget:g} s (attempt "
                     f"{attempt}, {total_steps + int(fs[3])} FIRE steps, {nclose} contacts still "
-                    "too close): raise --time-budget, lower --phi, or use fewer disks")
+                    "too close): raise --time-budget, lower --phi, or use fewer disks"
+                )
         total_steps += int(fs[3])
         if status == 1:
-            return x, y, {"attempts": attempt, "fire_steps": total_steps,
-                          "jammed_attempts": jammed}
+            return x, y, {"attempts": attempt, "fire_steps": total_steps, "jammed_attempts": jammed}
         jammed += 1
     raise InputError(
         f"dense packing of {n} disks jammed in all {DENSE_ATTEMPTS} attempts (force balance with "
         "overlaps left): phi is at or above the jamming density of this system, which walls "
-        "lower the more the fewer disks there are; lower --phi or use more disks")
-
+        "lower the more the fewer disks there are; lower --phi or use more disks"
+    )

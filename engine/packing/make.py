@@ -27,8 +27,10 @@ from .request import (
 )
 from .rsa import rsa_positions
 
-GENERATOR = ("numpy.random.default_rng(PCG64) on SeedSequence(seed).spawn(4): "
-             "positions, size labels, mass labels, velocities")
+GENERATOR = (
+    "numpy.random.default_rng(PCG64) on SeedSequence(seed).spawn(4): "
+    "positions, size labels, mass labels, velocities"
+)
 
 
 def labels(n, count, rng, assign) -> np.ndarray:
@@ -47,9 +49,6 @@ def labels(n, count, rng, assign) -> np.ndarray:
 def seeded_streams(seed):
     """Independent generators for positions, size labels, mass labels, velocities."""
     return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(4)]
-
-
-
 
 
 def initial_velocities(kind, mass, rng, v0=1.0, kT=1.0):
@@ -77,6 +76,7 @@ def initial_velocities(kind, mass, rng, v0=1.0, kT=1.0):
 
 # ============================================================================= checks
 
+
 def check_packing(x, y, radius, region, what="packing"):
     """Raise :class:`InputError` unless every disk lies in ``region`` and no two overlap.
 
@@ -91,22 +91,35 @@ def check_packing(x, y, radius, region, what="packing"):
     out = outside(x, y, radius, region, WALL_TOL * max(xb - xa, yd - yc)) | ~np.isfinite(h)
     if out.any():
         i = int(np.flatnonzero(out)[0])
-        raise InputError(f"{what}: disk {i} at ({x[i]:.6g}, {y[i]:.6g}) with radius "
-                         f"{radius[i]:.6g} is not inside the region ({xa:g}, {xb:g}) x "
-                         f"({yc:g}, {yd:g})")
+        raise InputError(
+            f"{what}: disk {i} at ({x[i]:.6g}, {y[i]:.6g}) with radius "
+            f"{radius[i]:.6g} is not inside the region ({xa:g}, {xb:g}) x "
+            f"({yc:g}, {yd:g})"
+        )
     if x.shape[0] < 2:
         return math.inf, float(h.min())
     i, j, ratio = closest_pair(x, y, radius, region)
     if i >= 0 and ratio <= 1.0:
-        raise InputError(f"{what}: disks {i} and {j} overlap (distance {ratio:.12g} of their "
-                         "contact distance)")
+        raise InputError(
+            f"{what}: disks {i} and {j} overlap (distance {ratio:.12g} of their contact distance)"
+        )
     return ratio, float(h.min())
 
 
 # ============================================================================= packings
 
-def make_packing(n, phi, region=None, method="auto", seed=0, *, radii=None,
-                 time_budget=DEFAULT_TIME_BUDGET, **options):
+
+def make_packing(
+    n,
+    phi,
+    region=None,
+    method="auto",
+    seed=0,
+    *,
+    radii=None,
+    time_budget=DEFAULT_TIME_BUDGET,
+    **options,
+):
     """Make a packing; return (State, attrs), attrs being the provenance for the state file.
 
     ``options`` as :func:`packing_spec` (box, size_ratio, fraction_large, mass, mass_ratio,
@@ -135,15 +148,16 @@ def make_packing(n, phi, region=None, method="auto", seed=0, *, radii=None,
             phi = finite(phi, "phi")
             if phi <= 0:
                 raise InputError(f"phi must be positive, got {phi:g}")
-            radius = radius * math.sqrt(phi * area / (math.pi * float(np.sum(radius ** 2))))
-        phi_req = float(np.pi * np.sum(radius ** 2) / area)
+            radius = radius * math.sqrt(phi * area / (math.pi * float(np.sum(radius**2))))
+        phi_req = float(np.pi * np.sum(radius**2) / area)
         spec = packing_spec(n, phi_req, reg, method, seed, **options)
         check_fit(float(radius.max()), reg)
         large = np.zeros(n, dtype=np.int32)
     else:
         spec = packing_spec(n, phi, region, method, seed, **options)
-        r_small, r_large, n_large = bidisperse_radii(spec.n, spec.phi, spec.region,
-                                                     spec.size_ratio, spec.fraction_large)
+        r_small, r_large, n_large = bidisperse_radii(
+            spec.n, spec.phi, spec.region, spec.size_ratio, spec.fraction_large
+        )
         large = labels(spec.n, n_large, streams[1], spec.assign)
         radius = np.where(large == 1, r_large, r_small)
     n = spec.n
@@ -152,38 +166,53 @@ def make_packing(n, phi, region=None, method="auto", seed=0, *, radii=None,
         method_info = {"rsa_trials": info["trials"], "rsa_restarts": info["restarts"]}
     else:
         x, y, info = dense_positions(radius, spec.region, streams[0], time_budget, t_start)
-        method_info = {"dense_inflation": INFLATION, "dense_attempts": info["attempts"],
-                       "dense_jammed_attempts": info["jammed_attempts"],
-                       "dense_fire_steps": info["fire_steps"]}
+        method_info = {
+            "dense_inflation": INFLATION,
+            "dense_attempts": info["attempts"],
+            "dense_jammed_attempts": info["jammed_attempts"],
+            "dense_fire_steps": info["fire_steps"],
+        }
     n_heavy = int(round(spec.fraction_heavy * n)) if spec.mass_ratio != 1.0 else 0
     heavy = labels(n, n_heavy, streams[2], spec.assign)
     mass = np.where(heavy == 1, spec.mass * spec.mass_ratio, spec.mass)
     species = heavy if spec.mass_ratio != 1.0 else large
     vx, vy = initial_velocities(spec.velocities, mass, streams[3], spec.v0, spec.kT)
     pair_ratio, wall_ratio = check_packing(x, y, radius, spec.region)
-    st = make_state(x, y, vx, vy, radius, mass, species, spec.box[0], spec.box[1],
-                    boundary="walls", check=False)
+    st = make_state(
+        x, y, vx, vy, radius, mass, species, spec.box[0], spec.box[1], boundary="walls", check=False
+    )
     area = (spec.region[1] - spec.region[0]) * (spec.region[3] - spec.region[2])
     attrs = {
         "made_by": "engine.packing.make_packing",
         "packing_name": spec.name if radii is None else "",
-        "n": n, "phi": spec.phi,
-        "phi_actual": float(np.pi * np.sum(radius ** 2) / area),
+        "n": n,
+        "phi": spec.phi,
+        "phi_actual": float(np.pi * np.sum(radius**2) / area),
         "region": np.array(spec.region, dtype=np.float64),
-        "method": spec.method, "seed": spec.seed,
+        "method": spec.method,
+        "seed": spec.seed,
         "radii_given": int(radii is not None),
-        "radius_min": float(radius.min()), "radius_max": float(radius.max()),
-        "size_ratio": spec.size_ratio, "fraction_large": spec.fraction_large,
+        "radius_min": float(radius.min()),
+        "radius_max": float(radius.max()),
+        "size_ratio": spec.size_ratio,
+        "fraction_large": spec.fraction_large,
         "n_large": int(large.sum()),
-        "mass_light": spec.mass, "mass_ratio": spec.mass_ratio,
-        "fraction_heavy": spec.fraction_heavy, "n_heavy": n_heavy, "assign": spec.assign,
+        "mass_light": spec.mass,
+        "mass_ratio": spec.mass_ratio,
+        "fraction_heavy": spec.fraction_heavy,
+        "n_heavy": n_heavy,
+        "assign": spec.assign,
         "species_marks": "heavy" if spec.mass_ratio != 1.0 else "large",
-        "velocities": spec.velocities, "v0": spec.v0, "kT": spec.kT,
-        "generator": GENERATOR, "numpy_version": np.__version__,
-        "min_contact_ratio": pair_ratio, "min_wall_gap_ratio": wall_ratio,
+        "velocities": spec.velocities,
+        "v0": spec.v0,
+        "kT": spec.kT,
+        "generator": GENERATOR,
+        "numpy_version": np.__version__,
+        "min_contact_ratio": pair_ratio,
+        "min_wall_gap_ratio": wall_ratio,
         "generation_seconds": time.perf_counter() - t_start,
-        "engine_version": __version__, "engine_source_hash": source_hash(),
+        "engine_version": __version__,
+        "engine_source_hash": source_hash(),
         **method_info,
     }
     return st, attrs
-

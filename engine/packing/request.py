@@ -81,11 +81,13 @@ def check_region(region, box) -> tuple[float, float, float, float]:
     except (TypeError, ValueError):
         raise InputError(f"region must be four numbers XA, XB, YC, YD, got {region!r}") from None
     if not (xa < xb and yc < yd):
-        raise InputError(f"region ({xa:g}, {xb:g}) x ({yc:g}, {yd:g}) is empty: it needs "
-                         "XA < XB and YC < YD")
+        raise InputError(
+            f"region ({xa:g}, {xb:g}) x ({yc:g}, {yd:g}) is empty: it needs XA < XB and YC < YD"
+        )
     if xa < 0 or yc < 0 or xb > w or yd > h:
-        raise InputError(f"region ({xa:g}, {xb:g}) x ({yc:g}, {yd:g}) is not inside the "
-                         f"{w:g} x {h:g} box")
+        raise InputError(
+            f"region ({xa:g}, {xb:g}) x ({yc:g}, {yd:g}) is not inside the {w:g} x {h:g} box"
+        )
     return (xa, xb, yc, yd)
 
 
@@ -106,13 +108,17 @@ def resolve_method(method, phi) -> str:
 
 def check_phi_for_method(phi, method):
     if method == "rsa" and phi > RSA_PHI_MAX:
-        raise InputError(f"phi = {phi:g} is beyond random sequential addition, which jams near "
-                         f"0.547 in 2D and is refused above {RSA_PHI_MAX:g}: use method dense "
-                         f"(--method dense), which reaches up to {DENSE_PHI_MAX:g}")
+        raise InputError(
+            f"phi = {phi:g} is beyond random sequential addition, which jams near "
+            f"0.547 in 2D and is refused above {RSA_PHI_MAX:g}: use method dense "
+            f"(--method dense), which reaches up to {DENSE_PHI_MAX:g}"
+        )
     if method == "dense" and phi > DENSE_PHI_MAX:
-        raise InputError(f"phi = {phi:g} is beyond the dense method (soft-disk quench, which "
-                         f"jams near 0.84 with walls and is refused above {DENSE_PHI_MAX:g}); "
-                         "hexagonal order (up to 0.9069) needs a lattice start, not a random one")
+        raise InputError(
+            f"phi = {phi:g} is beyond the dense method (soft-disk quench, which "
+            f"jams near 0.84 with walls and is refused above {DENSE_PHI_MAX:g}); "
+            "hexagonal order (up to 0.9069) needs a lattice start, not a random one"
+        )
 
 
 def bidisperse_radii(n, phi, region, size_ratio=1.0, fraction_large=0.5):
@@ -120,14 +126,14 @@ def bidisperse_radii(n, phi, region, size_ratio=1.0, fraction_large=0.5):
     xa, xb, yc, yd = region
     area = (xb - xa) * (yd - yc)
     n_large = int(round(fraction_large * n)) if size_ratio != 1.0 else 0
-    r_small = math.sqrt(phi * area / (math.pi * ((n - n_large) + n_large * size_ratio ** 2)))
+    r_small = math.sqrt(phi * area / (math.pi * ((n - n_large) + n_large * size_ratio**2)))
     return r_small, size_ratio * r_small, n_large
-
 
 
 _NAME_RE = re.compile(
     r"^n(?P<n>[0-9]+)_phi(?P<phi>[0-9.]+)_region(?P<region>[0-9.]+-[0-9.]+-[0-9.]+-[0-9.]+)"
-    r"_(?P<method>rsa|dense)_seed(?P<seed>[0-9]+)(?P<extra>(?:_[a-z]+[0-9.x]*)*)\.nc$")
+    r"_(?P<method>rsa|dense)_seed(?P<seed>[0-9]+)(?P<extra>(?:_[a-z]+[0-9.x]*)*)\.nc$"
+)
 _TOKEN_RE = re.compile(r"_([a-z]+)([0-9.x]*)")
 
 
@@ -155,9 +161,13 @@ class PackingSpec:
     @property
     def name(self) -> str:
         """File name without directory, e.g. ``n1000_phi0.5_region0-1-0-0.5_rsa_seed1.nc``."""
-        parts = [f"n{self.n}", f"phi{num_text(self.phi)}",
-                 "region" + "-".join(num_text(v) for v in self.region), self.method,
-                 f"seed{self.seed}"]
+        parts = [
+            f"n{self.n}",
+            f"phi{num_text(self.phi)}",
+            "region" + "-".join(num_text(v) for v in self.region),
+            self.method,
+            f"seed{self.seed}",
+        ]
         if self.box != (1.0, 1.0):
             parts.append(f"box{num_text(self.box[0])}x{num_text(self.box[1])}")
         if self.size_ratio != 1.0:
@@ -187,15 +197,34 @@ class PackingSpec:
 
     def cli_args(self) -> list[str]:
         """Arguments of ``python -m engine pack`` (without ``--out``) that make this packing."""
-        a = ["--n", str(self.n), "--phi", num_text(self.phi),
-             "--region", ",".join(num_text(v) for v in self.region), "--method", self.method,
-             "--seed", str(self.seed), "--box", f"{num_text(self.box[0])},{num_text(self.box[1])}"]
+        a = [
+            "--n",
+            str(self.n),
+            "--phi",
+            num_text(self.phi),
+            "--region",
+            ",".join(num_text(v) for v in self.region),
+            "--method",
+            self.method,
+            "--seed",
+            str(self.seed),
+            "--box",
+            f"{num_text(self.box[0])},{num_text(self.box[1])}",
+        ]
         if self.size_ratio != 1.0:
-            a += ["--size-ratio", num_text(self.size_ratio),
-                  "--fraction-large", num_text(self.fraction_large)]
+            a += [
+                "--size-ratio",
+                num_text(self.size_ratio),
+                "--fraction-large",
+                num_text(self.fraction_large),
+            ]
         if self.mass_ratio != 1.0:
-            a += ["--mass-ratio", num_text(self.mass_ratio),
-                  "--fraction-heavy", num_text(self.fraction_heavy)]
+            a += [
+                "--mass-ratio",
+                num_text(self.mass_ratio),
+                "--fraction-heavy",
+                num_text(self.fraction_heavy),
+            ]
         if self.mass != 1.0:
             a += ["--mass", num_text(self.mass)]
         if self.assign != "random":
@@ -208,10 +237,24 @@ class PackingSpec:
         return a
 
 
-def packing_spec(n, phi, region=None, method="auto", seed=0, *, box=(1.0, 1.0),
-                 size_ratio=1.0, fraction_large=0.5, mass=1.0, mass_ratio=1.0,
-                 fraction_heavy=0.5, assign="random", velocities="rest", v0=1.0,
-                 kT=1.0) -> PackingSpec:
+def packing_spec(
+    n,
+    phi,
+    region=None,
+    method="auto",
+    seed=0,
+    *,
+    box=(1.0, 1.0),
+    size_ratio=1.0,
+    fraction_large=0.5,
+    mass=1.0,
+    mass_ratio=1.0,
+    fraction_heavy=0.5,
+    assign="random",
+    velocities="rest",
+    v0=1.0,
+    kT=1.0,
+) -> PackingSpec:
     """Validate a request and return its canonical :class:`PackingSpec`.
 
     Every check that needs no generation happens here, so a bad request fails at once:
@@ -229,8 +272,7 @@ def packing_spec(n, phi, region=None, method="auto", seed=0, *, box=(1.0, 1.0),
     check_phi_for_method(phi, method)
     size_ratio = finite(size_ratio, "size_ratio")
     if size_ratio < 1.0:
-        raise InputError(f"size_ratio (large/small radius) must be at least 1, got "
-                         f"{size_ratio:g}")
+        raise InputError(f"size_ratio (large/small radius) must be at least 1, got {size_ratio:g}")
     fraction_large = fraction(fraction_large, "fraction_large") if size_ratio != 1.0 else 0.5
     mass = finite(mass, "mass")
     if mass <= 0:
@@ -244,8 +286,7 @@ def packing_spec(n, phi, region=None, method="auto", seed=0, *, box=(1.0, 1.0),
     if size_ratio == 1.0 and mass_ratio == 1.0:
         assign = "random"  # nothing to assign: one name for one packing
     if velocities not in VELOCITIES:
-        raise InputError(f"velocities must be one of {', '.join(VELOCITIES)}, got "
-                         f"{velocities!r}")
+        raise InputError(f"velocities must be one of {', '.join(VELOCITIES)}, got {velocities!r}")
     v0 = finite(v0, "v0")
     kT = finite(kT, "kT")
     if velocities == "speed" and v0 < 0:
@@ -256,8 +297,23 @@ def packing_spec(n, phi, region=None, method="auto", seed=0, *, box=(1.0, 1.0),
         v0 = 1.0
     if velocities != "maxwell":
         kT = 1.0
-    spec = PackingSpec(n, phi, region, method, seed, box, size_ratio, fraction_large, mass,
-                       mass_ratio, fraction_heavy, assign, velocities, v0, kT)
+    spec = PackingSpec(
+        n,
+        phi,
+        region,
+        method,
+        seed,
+        box,
+        size_ratio,
+        fraction_large,
+        mass,
+        mass_ratio,
+        fraction_heavy,
+        assign,
+        velocities,
+        v0,
+        kT,
+    )
     r_small, r_large, n_large = bidisperse_radii(n, phi, region, size_ratio, fraction_large)
     check_fit(r_large if n_large else r_small, region)
     return spec
@@ -266,9 +322,11 @@ def packing_spec(n, phi, region=None, method="auto", seed=0, *, box=(1.0, 1.0),
 def check_fit(rmax, region):
     xa, xb, yc, yd = region
     if 2.0 * rmax > min(xb - xa, yd - yc):
-        raise InputError(f"a disk of radius {rmax:.6g} does not fit in the region "
-                         f"{xb - xa:g} x {yd - yc:g}: use more disks, a lower phi or a larger "
-                         "region")
+        raise InputError(
+            f"a disk of radius {rmax:.6g} does not fit in the region "
+            f"{xb - xa:g} x {yd - yc:g}: use more disks, a lower phi or a larger "
+            "region"
+        )
 
 
 def packing_path(root, n, phi, region=None, method="auto", seed=0, **options) -> Path:
@@ -284,11 +342,19 @@ def parse_packing_path(path) -> PackingSpec:
     name = Path(path).name
     m = _NAME_RE.match(name)
     if not m:
-        raise InputError(f"{name!r} is not a packing file name (like "
-                         "n1000_phi0.5_region0-1-0-0.5_rsa_seed1.nc)")
+        raise InputError(
+            f"{name!r} is not a packing file name (like n1000_phi0.5_region0-1-0-0.5_rsa_seed1.nc)"
+        )
     opts = {}
-    keys = {"sr": "size_ratio", "fl": "fraction_large", "mr": "mass_ratio",
-            "fh": "fraction_heavy", "m": "mass", "speed": "v0", "maxwell": "kT"}
+    keys = {
+        "sr": "size_ratio",
+        "fl": "fraction_large",
+        "mr": "mass_ratio",
+        "fh": "fraction_heavy",
+        "m": "mass",
+        "speed": "v0",
+        "maxwell": "kT",
+    }
     for key, val in _TOKEN_RE.findall(m["extra"]):
         try:
             if key == "box":
@@ -304,9 +370,14 @@ def parse_packing_path(path) -> PackingSpec:
                 raise ValueError
         except ValueError:
             raise InputError(f"{name!r}: cannot read the part _{key}{val}") from None
-    spec = packing_spec(int(m["n"]), float(m["phi"]),
-                        tuple(float(v) for v in m["region"].split("-")), m["method"],
-                        int(m["seed"]), **opts)
+    spec = packing_spec(
+        int(m["n"]),
+        float(m["phi"]),
+        tuple(float(v) for v in m["region"].split("-")),
+        m["method"],
+        int(m["seed"]),
+        **opts,
+    )
     if spec.name != name:
         raise InputError(f"{name!r} is not in canonical form (expected {spec.name!r})")
     return spec
@@ -316,4 +387,3 @@ def pack_cli_args(path) -> list[str]:
     """``python -m engine pack`` arguments, ``--out`` included, that make the cache file
     ``path`` (for the Snakemake rule)."""
     return parse_packing_path(path).cli_args() + ["--out", str(path)]
-

@@ -19,8 +19,7 @@ _RSA_STALL = 1_000_000
 
 
 @njit(cache=True)
-def _rsa_kernel(u, order, radius, x, y, k, fails, stall, x0, x1, y0, y1, wx, wy, nx, ny, head,
-                nxt):
+def _rsa_kernel(u, order, radius, x, y, k, fails, stall, x0, x1, y0, y1, wx, wy, nx, ny, head, nxt):
     """Place disks order[k], order[k+1], ... from the candidates u.
 
     Candidate c is (u[2c], u[2c+1]) in [0, 1)², mapped to [x0 + r, x1 − r) × [y0 + r, y1 − r).
@@ -102,8 +101,9 @@ def rsa_positions(radius, region, rng, time_budget=DEFAULT_TIME_BUDGET, t_start=
     restarts = 0
     while k < n:
         u = rng.random(2 * _RSA_BATCH)
-        k, used, fails = _rsa_kernel(u, order, radius, x, y, k, fails, _RSA_STALL, xa, xb, yc,
-                                     yd, wx, wy, nx, ny, head, nxt)
+        k, used, fails = _rsa_kernel(
+            u, order, radius, x, y, k, fails, _RSA_STALL, xa, xb, yc, yd, wx, wy, nx, ny, head, nxt
+        )
         trials += int(used)
         if fails >= _RSA_STALL:
             # the rest of this batch is dropped: what is drawn never depends on timing
@@ -119,6 +119,6 @@ def rsa_positions(radius, region, rng, time_budget=DEFAULT_TIME_BUDGET, t_start=
                 f"random sequential addition placed {k} of {n} disks (phi {phi_got:.4g}) in "
                 f"{time_budget:g} s ({trials} trials, {restarts} restarts after jamming): it "
                 "slows down sharply as phi nears its jamming limit (~0.547, less with walls "
-                "and few disks); raise --time-budget, lower --phi, or use --method dense")
+                "and few disks); raise --time-budget, lower --phi, or use --method dense"
+            )
     return x, y, {"trials": trials, "restarts": restarts}
-

@@ -51,23 +51,29 @@ def run_suite(names=None, quick=False, verbose=False) -> list[Record]:
         rec = dataclasses.replace(CASES[name](quick=quick), name=name)
         out.append(rec)
         if verbose:
-            sys.stderr.write(f"{'PASS' if rec.passed else 'FAIL'}  {rec.name:36s} "
-                             f"{rec.worst:.3g} (≤ {rec.threshold:.3g})  "
-                             f"{_time.perf_counter() - t:.1f} s\n")
+            sys.stderr.write(
+                f"{'PASS' if rec.passed else 'FAIL'}  {rec.name:36s} "
+                f"{rec.worst:.3g} (≤ {rec.threshold:.3g})  "
+                f"{_time.perf_counter() - t:.1f} s\n"
+            )
     return out
 
 
 def markdown(records) -> str:
     """The records as a markdown table, then each case's measured quantities."""
-    lines = ["| case | checks | worst | threshold | of | events | pp collisions | wall s | "
-             "stop | passed |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| case | checks | worst | threshold | of | events | pp collisions | wall s | "
+        "stop | passed |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in records:
         lines.append(
-            f"| {cell(r.name)} | {cell(r.checks)} | {fmt(r.worst, nonfinite=None)} | {fmt(r.threshold, nonfinite=None)} | "
+            f"| {cell(r.name)} | {cell(r.checks)} | {fmt(r.worst, nonfinite=None)} | "
+            f"{fmt(r.threshold, nonfinite=None)} | "
             f"{cell(r.metric)} | {r.events} | {r.pp_collisions} | {r.wall_seconds:.2f} | "
             f"{cell(r.stop_reason)} | "
-            f"{'yes' if r.passed else '**NO**'} |")
+            f"{'yes' if r.passed else '**NO**'} |"
+        )
     n_pass = sum(r.passed for r in records)
     lines += ["", f"{n_pass} of {len(records)} cases passed.", "", "## Details", ""]
     for r in records:
@@ -83,8 +89,7 @@ def write_markdown(records, path) -> None:
 def to_dataset(records):
     import xarray as xr
 
-    cols = {f.name: [getattr(r, f.name) for r in records]
-            for f in dataclasses.fields(Record)}
+    cols = {f.name: [getattr(r, f.name) for r in records] for f in dataclasses.fields(Record)}
     data = {}
     for k, v in cols.items():
         if k == "name":

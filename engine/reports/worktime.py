@@ -72,6 +72,7 @@ import time as _time
 
 import numpy as np
 
+from ..scenes.provenance import U_TIME, member_seed, var
 from ..theory import (
     KS_MEAN,
     enskog_frequency,
@@ -82,42 +83,78 @@ from ..theory import (
 )
 from .tables import cell, fmt
 
-
 SEED = 6000
 #: offsets of the experiments' seeds from the base seed
 SEED_OFFSETS = {"gas": 1, "mixture": 2, "energy": 3, "haff": 4, "hcs": 5, "crater": 6}
 FULL = {
     "scattering": {"n_b": [4, 8, 16, 32, 64, 128, 256, 512], "repeats": 3},
-    "gas": {"n": 1000, "radius": 0.001, "members": 16,
-            "K": [0.5, 1, 2, 3, 5, 10, 20, 50], "ensemble": [1, 2, 4, 8, 16]},
-    "mixture": {"n": 1000, "radius": 0.001, "mass_ratio": 4.0, "members": 16,
-                "K": [0.5, 1, 2, 3, 5, 10, 20, 50], "ensemble": [1, 2, 4, 8, 16]},
-    "energy": {"n": 1000, "phi": 0.2, "mass_ratio": 4.0,
-               "collisions": [1e3, 1e4, 1e5, 1e6, 1e7]},
-    "haff": {"xi": [0.9, 0.8], "N": [100, 300, 1000, 3000, 10000], "members": 8,
-             "phi": 0.1, "t_max": 10.0, "t_few": 3.0, "samples": 51, "equilibrate": 3.0,
-             "phi_scan": [0.02, 0.05, 0.1, 0.2], "phi_scan_N": 3000, "phi_scan_xi": 0.9,
-             "phi_scan_members": 4, "omega_collisions": 20.0},
-    "hcs": {"xi": [0.9, 0.8], "N": [100, 300, 1000, 3000, 10000], "members": 8, "phi": 0.1,
-            "mass_ratio": 4.0, "K_relax": 5.0, "K_end": 15.0, "equilibrate": 3.0},
-    "crater": {"members": 32, "ensemble": [2, 4, 8, 16, 32],
-               "tc": [0.0, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3], "tc_members": 16,
-               "tc_point": 1e-6},
+    "gas": {
+        "n": 1000,
+        "radius": 0.001,
+        "members": 16,
+        "K": [0.5, 1, 2, 3, 5, 10, 20, 50],
+        "ensemble": [1, 2, 4, 8, 16],
+    },
+    "mixture": {
+        "n": 1000,
+        "radius": 0.001,
+        "mass_ratio": 4.0,
+        "members": 16,
+        "K": [0.5, 1, 2, 3, 5, 10, 20, 50],
+        "ensemble": [1, 2, 4, 8, 16],
+    },
+    "energy": {"n": 1000, "phi": 0.2, "mass_ratio": 4.0, "collisions": [1e3, 1e4, 1e5, 1e6, 1e7]},
+    "haff": {
+        "xi": [0.9, 0.8],
+        "N": [100, 300, 1000, 3000, 10000],
+        "members": 8,
+        "phi": 0.1,
+        "t_max": 10.0,
+        "t_few": 3.0,
+        "samples": 51,
+        "equilibrate": 3.0,
+        "phi_scan": [0.02, 0.05, 0.1, 0.2],
+        "phi_scan_N": 3000,
+        "phi_scan_xi": 0.9,
+        "phi_scan_members": 4,
+        "omega_collisions": 20.0,
+    },
+    "hcs": {
+        "xi": [0.9, 0.8],
+        "N": [100, 300, 1000, 3000, 10000],
+        "members": 8,
+        "phi": 0.1,
+        "mass_ratio": 4.0,
+        "K_relax": 5.0,
+        "K_end": 15.0,
+        "equilibrate": 3.0,
+    },
+    "crater": {
+        "members": 32,
+        "ensemble": [2, 4, 8, 16, 32],
+        "tc": [0.0, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3],
+        "tc_members": 16,
+        "tc_point": 1e-6,
+    },
 }
 QUICK = {
     "scattering": {"n_b": [4, 16, 64], "repeats": 1},
     "gas": {"members": 4, "K": [0.5, 2, 5, 20], "ensemble": [1, 2, 4]},
     "mixture": {"members": 4, "K": [0.5, 2, 5, 20], "ensemble": [1, 2, 4]},
     "energy": {"n": 300, "collisions": [1e3, 1e4, 1e5, 1e6]},
-    "haff": {"N": [100, 300, 1000], "members": 4, "t_max": 5.0, "samples": 26,
-             "phi_scan": [0.05, 0.2], "phi_scan_N": 1000, "phi_scan_members": 2},
+    "haff": {
+        "N": [100, 300, 1000],
+        "members": 4,
+        "t_max": 5.0,
+        "samples": 26,
+        "phi_scan": [0.05, 0.2],
+        "phi_scan_N": 1000,
+        "phi_scan_members": 2,
+    },
     "hcs": {"xi": [0.8], "N": [100, 300], "members": 4},
-    "crater": {"members": 4, "ensemble": [2, 4], "tc": [0.0, 1e-7, 1e-6, 1e-4],
-               "tc_members": 4},
+    "crater": {"members": 4, "ensemble": [2, 4], "tc": [0.0, 1e-7, 1e-6, 1e-4], "tc_members": 4},
 }
 EXPERIMENTS = tuple(FULL)
-U_TIME = "time unit"
-U_EN = "mass unit * (box length / time unit)^2"
 
 
 def resolve_sizes(quick=False, overrides=None) -> dict:
@@ -137,11 +174,6 @@ def resolve_sizes(quick=False, overrides=None) -> dict:
     return s
 
 
-def _member_seed(seed, member):
-    from ..scenes import member_seed
-    return member_seed(seed, member)
-
-
 class _Clock:
     """Sums perf_counter seconds of the engine calls made through it."""
 
@@ -151,16 +183,11 @@ class _Clock:
 
     def run(self, state, **kw):
         from .. import run
+
         t0 = _time.perf_counter()
         res = run(state, progress=False, **kw)
         self.seconds += _time.perf_counter() - t0
         return res
-
-
-def _var(dims, data, units, long_name, experiment, **extra):
-    attrs = {"units": units, "long_name": long_name, "experiment": experiment}
-    attrs.update(extra)
-    return (dims, np.asarray(data), attrs)
 
 
 def _coord(dim, data, units, long_name):
@@ -178,8 +205,15 @@ def _zero_momentum_scale(st, T0=1.0):
 
 
 def _row(experiment, knob, value, measure, error, wall, sem=float("nan")):
-    return {"experiment": experiment, "knob": knob, "value": value, "measure": measure,
-            "error": float(error), "sem": float(sem), "wall": float(wall)}
+    return {
+        "experiment": experiment,
+        "knob": knob,
+        "value": value,
+        "measure": measure,
+        "error": float(error),
+        "sem": float(sem),
+        "wall": float(wall),
+    }
 
 
 def exp_scattering(sz, seed):
@@ -188,15 +222,17 @@ def exp_scattering(sz, seed):
     two); errors against the two-body law and the m1 → ∞ law, and the RMS error of the
     piecewise-linear θ(b) through the samples on a fine grid (the figure's curve; its max is
     set by where the samples fall about the grazing kink at b = R12, so RMS is reported)."""
-    from .. import theory as A
     from .. import scenes
+    from .. import theory as A
 
     n_bs = [int(v) for v in sz["n_b"]]
     rep = int(sz["repeats"])
     r1, r2, m1, m2 = 0.1, 0.001, 1e6, 1.0
     R12 = r1 + r2
-    out = {k: np.full(len(n_bs), np.nan) for k in
-           ("max2", "rms2", "maxe", "rmse", "curve", "wall", "events")}
+    out = {
+        k: np.full(len(n_bs), np.nan)
+        for k in ("max2", "rms2", "maxe", "rmse", "curve", "wall", "events")
+    }
     rows = []
     for i, nb in enumerate(n_bs):
         b = 1.2 * R12 * (np.arange(nb) + 0.5) / nb
@@ -210,33 +246,53 @@ def exp_scattering(sz, seed):
         ee = np.abs(th - A.theta_exact(b, R12))
         bf = np.linspace(b[0], b[-1], 20001)
         curve = np.abs(np.interp(bf, b, th) - A.theta_two_body(bf, R12, m1, m2))
-        out["max2"][i], out["rms2"][i] = e2.max(), math.sqrt(np.mean(e2 ** 2))
-        out["maxe"][i], out["rmse"][i] = ee.max(), math.sqrt(np.mean(ee ** 2))
-        out["curve"][i] = math.sqrt(np.mean(curve ** 2))
+        out["max2"][i], out["rms2"][i] = e2.max(), math.sqrt(np.mean(e2**2))
+        out["maxe"][i], out["rmse"][i] = ee.max(), math.sqrt(np.mean(ee**2))
+        out["curve"][i] = math.sqrt(np.mean(curve**2))
         out["wall"][i] = float(np.median(walls))
         out["events"][i] = ds.attrs["events"]
-        rows += [_row("scattering", "n_b", nb, "max |θ − θ_two_body| (rad)", e2.max(),
-                      out["wall"][i]),
-                 _row("scattering", "n_b", nb, "max |θ − θ_exact| (rad)", ee.max(),
-                      out["wall"][i]),
-                 _row("scattering", "n_b", nb, "RMS error of the θ(b) curve (rad)",
-                      out["curve"][i], out["wall"][i])]
+        rows += [
+            _row("scattering", "n_b", nb, "max |θ − θ_two_body| (rad)", e2.max(), out["wall"][i]),
+            _row("scattering", "n_b", nb, "max |θ − θ_exact| (rad)", ee.max(), out["wall"][i]),
+            _row(
+                "scattering",
+                "n_b",
+                nb,
+                "RMS error of the θ(b) curve (rad)",
+                out["curve"][i],
+                out["wall"][i],
+            ),
+        ]
     E = "scattering"
     data = {
-        "scat_max_error_two_body": _var("scat_n_b", out["max2"], "rad",
-                                        "max over b of |theta - theta_two_body|", E),
-        "scat_rms_error_two_body": _var("scat_n_b", out["rms2"], "rad",
-                                        "RMS over b of |theta - theta_two_body|", E),
-        "scat_max_error_exact": _var("scat_n_b", out["maxe"], "rad",
-                                     "max over b of |theta - 2 arccos(b/R12)|", E),
-        "scat_rms_error_exact": _var("scat_n_b", out["rmse"], "rad",
-                                     "RMS over b of |theta - 2 arccos(b/R12)|", E),
-        "scat_curve_error": _var("scat_n_b", out["curve"], "rad",
-                                 "RMS error of the piecewise-linear theta(b) through the "
-                                 "samples, against the two-body law on a fine grid", E),
-        "scat_wall_seconds": _var("scat_n_b", out["wall"], "s",
-                                  f"wall seconds of the sweep (median of {rep})", E),
-        "scat_events": _var("scat_n_b", out["events"], "1", "events of the sweep", E),
+        "scat_max_error_two_body": var(
+            "scat_n_b", out["max2"], "rad", "max over b of |theta - theta_two_body|", experiment=E
+        ),
+        "scat_rms_error_two_body": var(
+            "scat_n_b", out["rms2"], "rad", "RMS over b of |theta - theta_two_body|", experiment=E
+        ),
+        "scat_max_error_exact": var(
+            "scat_n_b", out["maxe"], "rad", "max over b of |theta - 2 arccos(b/R12)|", experiment=E
+        ),
+        "scat_rms_error_exact": var(
+            "scat_n_b", out["rmse"], "rad", "RMS over b of |theta - 2 arccos(b/R12)|", experiment=E
+        ),
+        "scat_curve_error": var(
+            "scat_n_b",
+            out["curve"],
+            "rad",
+            "RMS error of the piecewise-linear theta(b) through the "
+            "samples, against the two-body law on a fine grid",
+            experiment=E,
+        ),
+        "scat_wall_seconds": var(
+            "scat_n_b",
+            out["wall"],
+            "s",
+            f"wall seconds of the sweep (median of {rep})",
+            experiment=E,
+        ),
+        "scat_events": var("scat_n_b", out["events"], "1", "events of the sweep", experiment=E),
     }
     coords = {"scat_n_b": _coord("scat_n_b", n_bs, "1", "number of impact parameters")}
     return data, coords, rows, {"scat_mass_ratio_floor": m2 / m1}
@@ -246,7 +302,7 @@ def _speed_members(sz, seed, mass_ratio, clock):
     """Members of the seed's gas (§3.2) or mixture (§3.3) start, each run along one trajectory
     through the checkpoints K; returns per checkpoint and member the speeds (with the CDF
     values u = F(v; m, kT)), species, and the cumulative seconds."""
-    from .. import packing
+    from ..scenes import speed_start
 
     n, r = int(sz["n"]), float(sz["radius"])
     Ks = [float(k) for k in sz["K"]]
@@ -259,13 +315,15 @@ def _speed_members(sz, seed, mass_ratio, clock):
     reasons = set()
     for k in range(M):
         t0 = _time.perf_counter()
-        st, _ = packing.make_packing(n, None, None, "rsa", _member_seed(seed, k),
-                                     radii=np.full(n, r), mass=1.0, mass_ratio=mass_ratio,
-                                     fraction_heavy=0.5, velocities="speed", v0=1.0)
+        st = speed_start(
+            {"n": n, "radius": r, "mass": 1.0, "v0": 1.0, "seed": seed, "member": k},
+            mass_ratio,
+            0.5,
+        )
         clock.setup += _time.perf_counter() - t0
         if st.species is not None and mass_ratio != 1.0:
             species[k] = st.species
-        kT = float(np.mean(0.5 * st.mass * (st.vx ** 2 + st.vy ** 2)))
+        kT = float(np.mean(0.5 * st.mass * (st.vx**2 + st.vy**2)))
         kTs[k] = kT
         done = 0
         s0 = clock.seconds
@@ -275,7 +333,7 @@ def _speed_members(sz, seed, mass_ratio, clock):
             reasons.add(res.stop_reason)
             done += res.pp_collisions
             st = res.state
-            v2 = st.vx ** 2 + st.vy ** 2
+            v2 = st.vx**2 + st.vy**2
             u[i, k] = -np.expm1(-0.5 * st.mass * v2 / kT)
             e[i, k] = 0.5 * st.mass * v2
             sec[i, k] = clock.seconds - s0
@@ -296,33 +354,62 @@ def exp_gas(sz, seed):
     ens = [int(m) for m in sz["ensemble"] if int(m) <= M]
     ks_m, wall_m, floor_m = [], [], []
     for m in ens:
-        groups = [u[-1, g * m:(g + 1) * m] for g in range(M // m)]
+        groups = [u[-1, g * m : (g + 1) * m] for g in range(M // m)]
         ks_m.append(float(np.mean([ks_uniform(gr) for gr in groups])))
         wall_m.append(m * float(np.mean(sec[-1])))
         floor_m.append(KS_MEAN / math.sqrt(m * n))
-    rows = [_row("gas", "K", K, "KS distance to 2D Maxwell-Boltzmann", ks[i], wall[i])
-            for i, K in enumerate(Ks)]
-    rows += [_row("gas", f"members (K={Ks[-1]:g})", m, "KS distance (mean over groups)",
-                  ks_m[j], wall_m[j]) for j, m in enumerate(ens)]
+    rows = [
+        _row("gas", "K", K, "KS distance to 2D Maxwell-Boltzmann", ks[i], wall[i])
+        for i, K in enumerate(Ks)
+    ]
+    rows += [
+        _row(
+            "gas",
+            f"members (K={Ks[-1]:g})",
+            m,
+            "KS distance (mean over groups)",
+            ks_m[j],
+            wall_m[j],
+        )
+        for j, m in enumerate(ens)
+    ]
     E = "gas"
     data = {
-        "gas_ks": _var("gas_K", ks, "1", f"KS distance of the {M}x{n} pooled speeds to the "
-                       "2D Maxwell-Boltzmann law at kT = E/N", E),
-        "gas_ks_floor": _var("gas_K", ks_floor, "1",
-                             "mean KS distance of a sample of the law itself, 0.8687/sqrt(n)",
-                             E),
-        "gas_wall_seconds": _var("gas_K", wall, "s",
-                                 "wall seconds of all members up to K", E),
-        "gas_ks_ensemble": _var("gas_members", ks_m, "1",
-                                f"mean KS distance over disjoint groups of M members at "
-                                f"K = {Ks[-1]:g}", E),
-        "gas_ks_ensemble_floor": _var("gas_members", floor_m, "1",
-                                      "0.8687/sqrt(M n), the sampling floor", E),
-        "gas_wall_seconds_ensemble": _var("gas_members", wall_m, "s",
-                                          f"wall seconds of M members to K = {Ks[-1]:g}", E),
+        "gas_ks": var(
+            "gas_K",
+            ks,
+            "1",
+            f"KS distance of the {M}x{n} pooled speeds to the 2D Maxwell-Boltzmann law at kT = E/N",
+            experiment=E,
+        ),
+        "gas_ks_floor": var(
+            "gas_K",
+            ks_floor,
+            "1",
+            "mean KS distance of a sample of the law itself, 0.8687/sqrt(n)",
+            experiment=E,
+        ),
+        "gas_wall_seconds": var(
+            "gas_K", wall, "s", "wall seconds of all members up to K", experiment=E
+        ),
+        "gas_ks_ensemble": var(
+            "gas_members",
+            ks_m,
+            "1",
+            f"mean KS distance over disjoint groups of M members at K = {Ks[-1]:g}",
+            experiment=E,
+        ),
+        "gas_ks_ensemble_floor": var(
+            "gas_members", floor_m, "1", "0.8687/sqrt(M n), the sampling floor", experiment=E
+        ),
+        "gas_wall_seconds_ensemble": var(
+            "gas_members", wall_m, "s", f"wall seconds of M members to K = {Ks[-1]:g}", experiment=E
+        ),
     }
-    coords = {"gas_K": _coord("gas_K", Ks, "1", "pair collisions per disk"),
-              "gas_members": _coord("gas_members", ens, "1", "ensemble members")}
+    coords = {
+        "gas_K": _coord("gas_K", Ks, "1", "pair collisions per disk"),
+        "gas_members": _coord("gas_members", ens, "1", "ensemble members"),
+    }
     attrs = {"gas_stop_reasons": ",".join(sorted(reasons)), "gas_setup_seconds": clock.setup}
     return data, coords, rows, attrs
 
@@ -333,8 +420,7 @@ def exp_mixture(sz, seed):
     (equipartition), pooled over members, against K (run time) and, at the last K, against
     the ensemble size."""
     clock = _Clock()
-    Ks, u, e, sec, species, _, reasons = _speed_members(sz, seed, float(sz["mass_ratio"]),
-                                                        clock)
+    Ks, u, e, sec, species, _, reasons = _speed_members(sz, seed, float(sz["mass_ratio"]), clock)
     nK, M, n = u.shape
     light = species == 0
     ks = np.empty((nK, 2))
@@ -363,33 +449,68 @@ def exp_mixture(sz, seed):
         wall_m.append(m * float(np.mean(sec[-1])))
     rows = []
     for i, K in enumerate(Ks):
-        rows.append(_row("mixture", "K", K, "KS distance, light / heavy (max)",
-                         ks[i].max(), wall[i]))
-        rows.append(_row("mixture", "K", K, "|<E>_light/<E>_heavy - 1|", ratio_err[i],
-                         wall[i], ratio_sem[i]))
-    rows += [_row("mixture", f"members (K={Ks[-1]:g})", m, "KS distance (max of species)",
-                  ks_m[j].max(), wall_m[j]) for j, m in enumerate(ens)]
+        rows.append(
+            _row("mixture", "K", K, "KS distance, light / heavy (max)", ks[i].max(), wall[i])
+        )
+        rows.append(
+            _row(
+                "mixture", "K", K, "|<E>_light/<E>_heavy - 1|", ratio_err[i], wall[i], ratio_sem[i]
+            )
+        )
+    rows += [
+        _row(
+            "mixture",
+            f"members (K={Ks[-1]:g})",
+            m,
+            "KS distance (max of species)",
+            ks_m[j].max(),
+            wall_m[j],
+        )
+        for j, m in enumerate(ens)
+    ]
     E = "mixture"
     from ..scenes.provenance import species_coord
+
     data = {
-        "mix_ks": _var(("mix_K", "species"), ks, "1",
-                       "KS distance of the species' pooled speeds to its 2D Maxwell-Boltzmann "
-                       "law at kT = E/N", E),
-        "mix_ks_floor": _var("species", floor, "1", "0.8687/sqrt(n_s), the sampling floor", E),
-        "mix_energy_ratio_error": _var("mix_K", ratio_err, "1",
-                                       "|<E>_light/<E>_heavy - 1| (equipartition)", E),
-        "mix_energy_ratio_sem": _var("mix_K", ratio_sem, "1",
-                                     "standard error of <E>_light/<E>_heavy over members", E),
-        "mix_wall_seconds": _var("mix_K", wall, "s", "wall seconds of all members up to K", E),
-        "mix_ks_ensemble": _var(("mix_members", "species"), ks_m, "1",
-                                f"mean KS distance over disjoint groups of M members at "
-                                f"K = {Ks[-1]:g}", E),
-        "mix_wall_seconds_ensemble": _var("mix_members", wall_m, "s",
-                                          f"wall seconds of M members to K = {Ks[-1]:g}", E),
+        "mix_ks": var(
+            ("mix_K", "species"),
+            ks,
+            "1",
+            "KS distance of the species' pooled speeds to its 2D Maxwell-Boltzmann law at kT = E/N",
+            experiment=E,
+        ),
+        "mix_ks_floor": var(
+            "species", floor, "1", "0.8687/sqrt(n_s), the sampling floor", experiment=E
+        ),
+        "mix_energy_ratio_error": var(
+            "mix_K", ratio_err, "1", "|<E>_light/<E>_heavy - 1| (equipartition)", experiment=E
+        ),
+        "mix_energy_ratio_sem": var(
+            "mix_K",
+            ratio_sem,
+            "1",
+            "standard error of <E>_light/<E>_heavy over members",
+            experiment=E,
+        ),
+        "mix_wall_seconds": var(
+            "mix_K", wall, "s", "wall seconds of all members up to K", experiment=E
+        ),
+        "mix_ks_ensemble": var(
+            ("mix_members", "species"),
+            ks_m,
+            "1",
+            f"mean KS distance over disjoint groups of M members at K = {Ks[-1]:g}",
+            experiment=E,
+        ),
+        "mix_wall_seconds_ensemble": var(
+            "mix_members", wall_m, "s", f"wall seconds of M members to K = {Ks[-1]:g}", experiment=E
+        ),
     }
-    coords = {"mix_K": _coord("mix_K", Ks, "1", "pair collisions per disk"),
-              "mix_members": _coord("mix_members", ens, "1", "ensemble members"),
-              "species": species_coord()}
+    coords = {
+        "mix_K": _coord("mix_K", Ks, "1", "pair collisions per disk"),
+        "mix_members": _coord("mix_members", ens, "1", "ensemble members"),
+        "species": species_coord(),
+    }
     attrs = {"mix_stop_reasons": ",".join(sorted(reasons)), "mix_setup_seconds": clock.setup}
     return data, coords, rows, attrs
 
@@ -403,9 +524,17 @@ def exp_energy(sz, seed):
     clock = _Clock()
     n = int(sz["n"])
     t0 = _time.perf_counter()
-    st, _ = packing.make_packing(n, float(sz["phi"]), None, "rsa", _member_seed(seed, 0),
-                                 mass_ratio=float(sz["mass_ratio"]), fraction_heavy=0.5,
-                                 velocities="speed", v0=1.0)
+    st, _ = packing.make_packing(
+        n,
+        float(sz["phi"]),
+        None,
+        "rsa",
+        member_seed(seed, 0),
+        mass_ratio=float(sz["mass_ratio"]),
+        fraction_heavy=0.5,
+        velocities="speed",
+        v0=1.0,
+    )
     clock.setup += _time.perf_counter() - t0
     e0 = st.kinetic_energy()
     cols = [int(c) for c in sz["collisions"]]
@@ -420,20 +549,32 @@ def exp_energy(sz, seed):
         st = res.state
         err[i] = abs(st.kinetic_energy() / e0 - 1.0)
         wall[i] = clock.seconds
-    rows = [_row("energy", "collisions", c, "|E/E0 - 1| at xi = 1", err[i], wall[i])
-            for i, c in enumerate(cols)]
+    rows = [
+        _row("energy", "collisions", c, "|E/E0 - 1| at xi = 1", err[i], wall[i])
+        for i, c in enumerate(cols)
+    ]
     E = "energy"
     data = {
-        "energy_rel_error": _var("energy_collisions", err, "1",
-                                 "relative kinetic energy error |E/E0 - 1| at xi = 1", E),
-        "energy_wall_seconds": _var("energy_collisions", wall, "s",
-                                    "wall seconds up to this many collisions", E),
+        "energy_rel_error": var(
+            "energy_collisions",
+            err,
+            "1",
+            "relative kinetic energy error |E/E0 - 1| at xi = 1",
+            experiment=E,
+        ),
+        "energy_wall_seconds": var(
+            "energy_collisions", wall, "s", "wall seconds up to this many collisions", experiment=E
+        ),
     }
-    coords = {"energy_collisions": _coord("energy_collisions", cols, "1",
-                                          "pair collisions (cumulative)")}
-    attrs = {"energy_n": n, "energy_phi": float(sz["phi"]),
-             "energy_stop_reasons": ",".join(sorted(reasons)),
-             "energy_setup_seconds": clock.setup}
+    coords = {
+        "energy_collisions": _coord("energy_collisions", cols, "1", "pair collisions (cumulative)")
+    }
+    attrs = {
+        "energy_n": n,
+        "energy_phi": float(sz["phi"]),
+        "energy_stop_reasons": ",".join(sorted(reasons)),
+        "energy_setup_seconds": clock.setup,
+    }
     return data, coords, rows, attrs
 
 
@@ -443,8 +584,17 @@ def _cooling_start(N, phi, seed_used, clock, equilibrate, mass_ratio=1.0):
     from .. import packing
 
     t0 = _time.perf_counter()
-    st, _ = packing.make_packing(N, phi, None, "rsa", seed_used, velocities="maxwell", kT=1.0,
-                                 mass_ratio=mass_ratio, fraction_heavy=0.5)
+    st, _ = packing.make_packing(
+        N,
+        phi,
+        None,
+        "rsa",
+        seed_used,
+        velocities="maxwell",
+        kT=1.0,
+        mass_ratio=mass_ratio,
+        fraction_heavy=0.5,
+    )
     clock.setup += _time.perf_counter() - t0
     st = st.replace(boundary="periodic")
     if equilibrate > 0:
@@ -463,15 +613,16 @@ def _haff_point(xi, N, phi, M, ttau, equilibrate, seed, index, clock, reasons):
     T = np.full((M, ttau.size), np.nan)
     Kf = np.full(M, np.nan)
     for k in range(M):
-        st = _cooling_start(N, phi, _member_seed(seed, 1000 * index + k), clock, equilibrate)
+        st = _cooling_start(N, phi, member_seed(seed, 1000 * index + k), clock, equilibrate)
         idx = [0]
 
         def on_sample(t, s, c, k=k, idx=idx):
             T[k, idx[0]] = s.kinetic_energy() / N
             idx[0] += 1
 
-        res = clock.run(st, xi=xi, tc=tc, until_time=float(times[-1]), sample_times=times,
-                        on_sample=on_sample)
+        res = clock.run(
+            st, xi=xi, tc=tc, until_time=float(times[-1]), sample_times=times, on_sample=on_sample
+        )
         reasons.add(res.stop_reason)
         Kf[k] = 2.0 * res.pp_collisions / N
     return T / haff_temperature(times, 1.0, tau)[None, :], tau, tc, float(np.nanmean(Kf))
@@ -479,8 +630,7 @@ def _haff_point(xi, N, phi, M, ttau, equilibrate, seed, index, clock, reasons):
 
 def _sem(q):
     M = q.shape[0]
-    return np.nanstd(q, axis=0, ddof=1) / math.sqrt(M) if M > 1 else np.full(q.shape[1:],
-                                                                              np.nan)
+    return np.nanstd(q, axis=0, ddof=1) / math.sqrt(M) if M > 1 else np.full(q.shape[1:], np.nan)
 
 
 def exp_haff(sz, seed):
@@ -505,8 +655,9 @@ def exp_haff(sz, seed):
     for a, xi in enumerate(xis):
         for b, N in enumerate(Ns):
             s0 = clock.seconds
-            q, taus[a, b], tcs[a, b], kend[a, b] = _haff_point(xi, N, phi, M, ttau, eq, seed, b,
-                                                               clock, reasons)
+            q, taus[a, b], tcs[a, b], kend[a, b] = _haff_point(
+                xi, N, phi, M, ttau, eq, seed, b, clock, reasons
+            )
             wall[a, b] = clock.seconds - s0
             ratio[a, b] = np.nanmean(q, axis=0)
             ratio_sem[a, b] = _sem(q)
@@ -514,17 +665,32 @@ def exp_haff(sz, seed):
             dev_few[a, b] = np.nanmax(d[few])
             dev_all[a, b] = np.nanmax(d)
             noise[a, b] = np.nanmax(ratio_sem[a, b])
-            rows.append(_row(f"haff xi={xi:g}", "N", N,
-                             f"max |T/T_Haff - 1|, t <= {float(sz['t_few']):g} tau",
-                             dev_few[a, b], wall[a, b], np.nanmax(ratio_sem[a, b][few])))
-            rows.append(_row(f"haff xi={xi:g}", "N", N,
-                             f"max |T/T_Haff - 1|, t <= {float(sz['t_max']):g} tau",
-                             dev_all[a, b], wall[a, b], noise[a, b]))
+            rows.append(
+                _row(
+                    f"haff xi={xi:g}",
+                    "N",
+                    N,
+                    f"max |T/T_Haff - 1|, t <= {float(sz['t_few']):g} tau",
+                    dev_few[a, b],
+                    wall[a, b],
+                    np.nanmax(ratio_sem[a, b][few]),
+                )
+            )
+            rows.append(
+                _row(
+                    f"haff xi={xi:g}",
+                    "N",
+                    N,
+                    f"max |T/T_Haff - 1|, t <= {float(sz['t_max']):g} tau",
+                    dev_all[a, b],
+                    wall[a, b],
+                    noise[a, b],
+                )
+            )
     phis = [float(v) for v in sz["phi_scan"]]
     xs, Nsc, Ms = float(sz["phi_scan_xi"]), int(sz["phi_scan_N"]), int(sz["phi_scan_members"])
     tt = ttau[few]
-    ps_dev, ps_sem, ps_wall, ps_omega, ps_omega_sem = (np.full(len(phis), np.nan)
-                                                        for _ in range(5))
+    ps_dev, ps_sem, ps_wall, ps_omega, ps_omega_sem = (np.full(len(phis), np.nan) for _ in range(5))
     ps_ratio = np.full((len(phis), tt.size), np.nan)
     for c, ph in enumerate(phis):
         s0 = clock.seconds
@@ -533,73 +699,138 @@ def exp_haff(sz, seed):
         ps_ratio[c] = np.nanmean(q, axis=0)
         ps_dev[c] = np.nanmax(np.abs(ps_ratio[c] - 1.0))
         ps_sem[c] = np.nanmax(_sem(q))
-        rows.append(_row(f"haff xi={xs:g}, N={Nsc}", "phi", ph,
-                         f"max |T/T_Haff - 1|, t <= {float(sz['t_few']):g} tau", ps_dev[c],
-                         ps_wall[c], ps_sem[c]))
+        rows.append(
+            _row(
+                f"haff xi={xs:g}, N={Nsc}",
+                "phi",
+                ph,
+                f"max |T/T_Haff - 1|, t <= {float(sz['t_few']):g} tau",
+                ps_dev[c],
+                ps_wall[c],
+                ps_sem[c],
+            )
+        )
         # control: the elastic collision frequency of the same starts against Enskog's ω
         r = math.sqrt(ph / (math.pi * Nsc))
         om = float(enskog_frequency(float(Nsc), 2.0 * r, ph, 1.0))
         rates = []
         s0 = clock.seconds
         for k in range(Ms):
-            st = _cooling_start(Nsc, ph, _member_seed(seed, 1000 * (100 + c) + k), clock, eq)
+            st = _cooling_start(Nsc, ph, member_seed(seed, 1000 * (100 + c) + k), clock, eq)
             res = clock.run(st, until_mean_collisions=float(sz["omega_collisions"]))
             rates.append(2.0 * res.pp_collisions / Nsc / res.state.time / om)
         ps_omega[c] = float(np.mean(rates))
         ps_omega_sem[c] = float(np.std(rates, ddof=1) / math.sqrt(Ms)) if Ms > 1 else np.nan
-        rows.append(_row(f"haff xi=1 control, N={Nsc}", "phi", ph,
-                         "|omega/omega_Enskog - 1| (elastic collision frequency)",
-                         abs(ps_omega[c] - 1.0), clock.seconds - s0, ps_omega_sem[c]))
+        rows.append(
+            _row(
+                f"haff xi=1 control, N={Nsc}",
+                "phi",
+                ph,
+                "|omega/omega_Enskog - 1| (elastic collision frequency)",
+                abs(ps_omega[c] - 1.0),
+                clock.seconds - s0,
+                ps_omega_sem[c],
+            )
+        )
     E = "haff"
     dims2 = ("haff_xi", "haff_N")
     dims3 = dims2 + ("haff_t",)
     data = {
-        "haff_T_ratio": _var(dims3, ratio, "1", "ensemble mean of T(t)/T_Haff(t)", E),
-        "haff_T_ratio_sem": _var(dims3, ratio_sem, "1",
-                                 "standard error of T(t)/T_Haff(t) over members", E),
-        "haff_deviation_few": _var(dims2, dev_few, "1",
-                                   f"max over t <= {float(sz['t_few']):g} tau of "
-                                   "|<T>/T_Haff - 1|", E),
-        "haff_deviation_all": _var(dims2, dev_all, "1",
-                                   f"max over t <= {float(sz['t_max']):g} tau of "
-                                   "|<T>/T_Haff - 1|", E),
-        "haff_noise": _var(dims2, noise, "1", "max over t of the standard error of <T>/T_Haff",
-                           E),
-        "haff_wall_seconds": _var(dims2, wall, "s",
-                                  "wall seconds of the members (equilibration included)", E),
-        "haff_tau": _var(dims2, taus, U_TIME, "Haff time tau = 2/(B sqrt(T0)), T0 = 1", E),
-        "haff_tc": _var(dims2, tcs, U_TIME,
-                        "TC model contact time (1e-6 of the initial mean free time)", E),
-        "haff_mean_collisions_final": _var(dims2, kend, "1",
-                                           "pair collisions per disk at the end", E),
+        "haff_T_ratio": var(dims3, ratio, "1", "ensemble mean of T(t)/T_Haff(t)", experiment=E),
+        "haff_T_ratio_sem": var(
+            dims3, ratio_sem, "1", "standard error of T(t)/T_Haff(t) over members", experiment=E
+        ),
+        "haff_deviation_few": var(
+            dims2,
+            dev_few,
+            "1",
+            f"max over t <= {float(sz['t_few']):g} tau of |<T>/T_Haff - 1|",
+            experiment=E,
+        ),
+        "haff_deviation_all": var(
+            dims2,
+            dev_all,
+            "1",
+            f"max over t <= {float(sz['t_max']):g} tau of |<T>/T_Haff - 1|",
+            experiment=E,
+        ),
+        "haff_noise": var(
+            dims2, noise, "1", "max over t of the standard error of <T>/T_Haff", experiment=E
+        ),
+        "haff_wall_seconds": var(
+            dims2, wall, "s", "wall seconds of the members (equilibration included)", experiment=E
+        ),
+        "haff_tau": var(
+            dims2, taus, U_TIME, "Haff time tau = 2/(B sqrt(T0)), T0 = 1", experiment=E
+        ),
+        "haff_tc": var(
+            dims2,
+            tcs,
+            U_TIME,
+            "TC model contact time (1e-6 of the initial mean free time)",
+            experiment=E,
+        ),
+        "haff_mean_collisions_final": var(
+            dims2, kend, "1", "pair collisions per disk at the end", experiment=E
+        ),
     }
-    data.update({
-        "haff_phi_scan_T_ratio": _var(("haff_phi", "haff_t_few"), ps_ratio, "1",
-                                      f"ensemble mean of T/T_Haff at N = {Nsc}, xi = {xs:g}",
-                                      E),
-        "haff_phi_scan_deviation": _var("haff_phi", ps_dev, "1",
-                                        f"max over t <= {float(sz['t_few']):g} tau of "
-                                        f"|<T>/T_Haff - 1| at N = {Nsc}, xi = {xs:g}", E),
-        "haff_phi_scan_noise": _var("haff_phi", ps_sem, "1",
-                                    "max over t of the standard error of <T>/T_Haff", E),
-        "haff_phi_scan_wall_seconds": _var("haff_phi", ps_wall, "s",
-                                           "wall seconds of the members", E),
-        "haff_omega_ratio": _var("haff_phi", ps_omega, "1",
-                                 "elastic collision frequency over Enskog's "
-                                 "2 sigma n g(sigma) sqrt(pi T/m) (control)", E),
-        "haff_omega_ratio_sem": _var("haff_phi", ps_omega_sem, "1",
-                                     "standard error of it over members", E),
-    })
-    coords = {"haff_xi": _coord("haff_xi", xis, "1", "restitution coefficient"),
-              "haff_N": _coord("haff_N", Ns, "1", "number of disks"),
-              "haff_t": _coord("haff_t", ttau, "1", "time in units of tau"),
-              "haff_phi": _coord("haff_phi", phis, "1", "area fraction (scan)"),
-              "haff_t_few": _coord("haff_t_few", tt, "1", "time in units of tau (scan)")}
-    attrs = {"haff_area_fraction": phi, "haff_members": M, "haff_phi_scan_N": Nsc,
-             "haff_phi_scan_xi": xs, "haff_phi_scan_members": Ms,
-             "haff_equilibrate": float(sz["equilibrate"]),
-             "haff_stop_reasons": ",".join(sorted(reasons)),
-             "haff_setup_seconds": clock.setup}
+    data.update(
+        {
+            "haff_phi_scan_T_ratio": var(
+                ("haff_phi", "haff_t_few"),
+                ps_ratio,
+                "1",
+                f"ensemble mean of T/T_Haff at N = {Nsc}, xi = {xs:g}",
+                experiment=E,
+            ),
+            "haff_phi_scan_deviation": var(
+                "haff_phi",
+                ps_dev,
+                "1",
+                f"max over t <= {float(sz['t_few']):g} tau of "
+                f"|<T>/T_Haff - 1| at N = {Nsc}, xi = {xs:g}",
+                experiment=E,
+            ),
+            "haff_phi_scan_noise": var(
+                "haff_phi",
+                ps_sem,
+                "1",
+                "max over t of the standard error of <T>/T_Haff",
+                experiment=E,
+            ),
+            "haff_phi_scan_wall_seconds": var(
+                "haff_phi", ps_wall, "s", "wall seconds of the members", experiment=E
+            ),
+            "haff_omega_ratio": var(
+                "haff_phi",
+                ps_omega,
+                "1",
+                "elastic collision frequency over Enskog's "
+                "2 sigma n g(sigma) sqrt(pi T/m) (control)",
+                experiment=E,
+            ),
+            "haff_omega_ratio_sem": var(
+                "haff_phi", ps_omega_sem, "1", "standard error of it over members", experiment=E
+            ),
+        }
+    )
+    coords = {
+        "haff_xi": _coord("haff_xi", xis, "1", "restitution coefficient"),
+        "haff_N": _coord("haff_N", Ns, "1", "number of disks"),
+        "haff_t": _coord("haff_t", ttau, "1", "time in units of tau"),
+        "haff_phi": _coord("haff_phi", phis, "1", "area fraction (scan)"),
+        "haff_t_few": _coord("haff_t_few", tt, "1", "time in units of tau (scan)"),
+    }
+    attrs = {
+        "haff_area_fraction": phi,
+        "haff_members": M,
+        "haff_phi_scan_N": Nsc,
+        "haff_phi_scan_xi": xs,
+        "haff_phi_scan_members": Ms,
+        "haff_equilibrate": float(sz["equilibrate"]),
+        "haff_stop_reasons": ",".join(sorted(reasons)),
+        "haff_setup_seconds": clock.setup,
+    }
     return data, coords, rows, attrs
 
 
@@ -630,20 +861,32 @@ def exp_hcs(sz, seed):
             g_members = np.full(M, np.nan)
             s0 = clock.seconds
             for k in range(M):
-                st = _cooling_start(N, phi, _member_seed(seed, 1000 * b + k), clock,
-                                    float(sz["equilibrate"]), mass_ratio=mr)
+                st = _cooling_start(
+                    N,
+                    phi,
+                    member_seed(seed, 1000 * b + k),
+                    clock,
+                    float(sz["equilibrate"]),
+                    mass_ratio=mr,
+                )
                 heavy = st.species == 1
                 vals = []
 
                 def on_sample(t, s, c, heavy=heavy, vals=vals):
                     if c["mean_collisions"] < float(sz["K_relax"]):
                         return
-                    e = 0.5 * s.mass * (s.vx ** 2 + s.vy ** 2)
+                    e = 0.5 * s.mass * (s.vx**2 + s.vy**2)
                     vals.append(e[heavy].mean() / e[~heavy].mean())
 
-                res = clock.run(st, xi=xi, tc=1e-6 / omega0, until_mean_collisions=kmax,
-                                until_time=float(times[-1]), sample_times=times,
-                                on_sample=on_sample)
+                res = clock.run(
+                    st,
+                    xi=xi,
+                    tc=1e-6 / omega0,
+                    until_mean_collisions=kmax,
+                    until_time=float(times[-1]),
+                    sample_times=times,
+                    on_sample=on_sample,
+                )
                 reasons.add(res.stop_reason)
                 if vals:
                     g_members[k] = float(np.mean(vals))
@@ -651,24 +894,48 @@ def exp_hcs(sz, seed):
             gam[a, b] = np.nanmean(g_members)
             sem[a, b] = np.nanstd(g_members, ddof=1) / math.sqrt(M) if M > 1 else np.nan
             err[a, b] = abs(gam[a, b] / theory[a] - 1.0)
-            rows.append(_row(f"hcs xi={xi:g}", "N", N, "|gamma/gamma_GD - 1|", err[a, b],
-                             wall[a, b], sem[a, b] / theory[a]))
+            rows.append(
+                _row(
+                    f"hcs xi={xi:g}",
+                    "N",
+                    N,
+                    "|gamma/gamma_GD - 1|",
+                    err[a, b],
+                    wall[a, b],
+                    sem[a, b] / theory[a],
+                )
+            )
     E = "hcs"
     dims2 = ("hcs_xi", "hcs_N")
     data = {
-        "hcs_gamma": _var(dims2, gam, "1", "measured T_heavy/T_light (mean over members)", E),
-        "hcs_gamma_sem": _var(dims2, sem, "1", "standard error of T_heavy/T_light", E),
-        "hcs_gamma_theory": _var("hcs_xi", theory, "1",
-                                 "Garzo-Dufty homogeneous cooling state T_heavy/T_light "
-                                 "(Maxwellian approximation, d = 2)", E),
-        "hcs_rel_error": _var(dims2, err, "1", "|gamma/gamma_GD - 1|", E),
-        "hcs_wall_seconds": _var(dims2, wall, "s", "wall seconds of the members", E),
+        "hcs_gamma": var(
+            dims2, gam, "1", "measured T_heavy/T_light (mean over members)", experiment=E
+        ),
+        "hcs_gamma_sem": var(dims2, sem, "1", "standard error of T_heavy/T_light", experiment=E),
+        "hcs_gamma_theory": var(
+            "hcs_xi",
+            theory,
+            "1",
+            "Garzo-Dufty homogeneous cooling state T_heavy/T_light "
+            "(Maxwellian approximation, d = 2)",
+            experiment=E,
+        ),
+        "hcs_rel_error": var(dims2, err, "1", "|gamma/gamma_GD - 1|", experiment=E),
+        "hcs_wall_seconds": var(dims2, wall, "s", "wall seconds of the members", experiment=E),
     }
-    coords = {"hcs_xi": _coord("hcs_xi", xis, "1", "restitution coefficient"),
-              "hcs_N": _coord("hcs_N", Ns, "1", "number of disks")}
-    attrs = {"hcs_phi": phi, "hcs_members": M, "hcs_mass_ratio": mr,
-             "hcs_K_relax": float(sz["K_relax"]), "hcs_K_end": float(sz["K_end"]),
-             "hcs_stop_reasons": ",".join(sorted(reasons)), "hcs_setup_seconds": clock.setup}
+    coords = {
+        "hcs_xi": _coord("hcs_xi", xis, "1", "restitution coefficient"),
+        "hcs_N": _coord("hcs_N", Ns, "1", "number of disks"),
+    }
+    attrs = {
+        "hcs_phi": phi,
+        "hcs_members": M,
+        "hcs_mass_ratio": mr,
+        "hcs_K_relax": float(sz["K_relax"]),
+        "hcs_K_end": float(sz["K_end"]),
+        "hcs_stop_reasons": ",".join(sorted(reasons)),
+        "hcs_setup_seconds": clock.setup,
+    }
     return data, coords, rows, attrs
 
 
@@ -693,8 +960,12 @@ def exp_crater(sz, seed, bed_cache):
     def point(tc, k):
         t = _time.perf_counter()
         ds = scenes.run_scene("crater", seed=seed, member=k, tc=tc, bed_cache=bed_cache)
-        return float(ds.crater_size), _time.perf_counter() - t, ds.attrs["stop_reason"], \
-            int(ds.attrs["events"])
+        return (
+            float(ds.crater_size),
+            _time.perf_counter() - t,
+            ds.attrs["stop_reason"],
+            int(ds.attrs["events"]),
+        )
 
     size = np.full((len(tcs), M), np.nan)
     sec = np.full((len(tcs), M), np.nan)
@@ -721,37 +992,78 @@ def exp_crater(sz, seed, bed_cache):
     wall_tc = np.nansum(sec[:, :Mt], axis=1)
     ev_tc = np.nanmean(events[:, :Mt], axis=1)
     why = [",".join(f"{k}:{v}" for k, v in sorted(r.items())) for r in reasons]
-    rows = [_row("crater", f"members (tc={tpoint:g})", m, "standard error of crater size",
-                 sem_m[j], wall_m[j]) for j, m in enumerate(ens)]
+    rows = [
+        _row(
+            "crater",
+            f"members (tc={tpoint:g})",
+            m,
+            "standard error of crater size",
+            sem_m[j],
+            wall_m[j],
+        )
+        for j, m in enumerate(ens)
+    ]
     for i, tc in enumerate(tcs):
-        rows.append(_row("crater", f"tc ({Mt} members)", tc,
-                         f"|size - size(tc={tcs[iref]:g})| (size {sz_tc[i]:.3f}; "
-                         f"{why[i]})", shift[i] if i != iref else 0.0, wall_tc[i],
-                         shift_sem[i]))
+        rows.append(
+            _row(
+                "crater",
+                f"tc ({Mt} members)",
+                tc,
+                f"|size - size(tc={tcs[iref]:g})| (size {sz_tc[i]:.3f}; {why[i]})",
+                shift[i] if i != iref else 0.0,
+                wall_tc[i],
+                shift_sem[i],
+            )
+        )
     E = "crater"
     data = {
-        "crater_sem": _var("crater_members", sem_m, "1",
-                           "standard error of the mean crater size over M members", E),
-        "crater_mean": _var("crater_members", mean_m, "1", "mean crater size of M members", E),
-        "crater_wall_seconds": _var("crater_members", wall_m, "s",
-                                    "wall seconds of M members", E),
-        "crater_size_tc": _var("crater_tc", sz_tc, "1", "mean crater size", E),
-        "crater_size_tc_sem": _var("crater_tc", sz_sem, "1", "standard error of it", E),
-        "crater_tc_shift": _var("crater_tc", shift, "1",
-                                "|mean paired difference of the crater size from the "
-                                "smallest positive tc|", E),
-        "crater_tc_shift_sem": _var("crater_tc", shift_sem, "1",
-                                    "standard error of the paired difference", E),
-        "crater_tc_wall_seconds": _var("crater_tc", wall_tc, "s",
-                                       f"wall seconds of {Mt} members", E),
-        "crater_tc_events": _var("crater_tc", ev_tc, "1", "mean events per run", E),
-        "crater_tc_stop_reasons": _var("crater_tc", np.array(why, dtype=object), "1",
-                                       "stop reasons (reason:count)", E),
+        "crater_sem": var(
+            "crater_members",
+            sem_m,
+            "1",
+            "standard error of the mean crater size over M members",
+            experiment=E,
+        ),
+        "crater_mean": var(
+            "crater_members", mean_m, "1", "mean crater size of M members", experiment=E
+        ),
+        "crater_wall_seconds": var(
+            "crater_members", wall_m, "s", "wall seconds of M members", experiment=E
+        ),
+        "crater_size_tc": var("crater_tc", sz_tc, "1", "mean crater size", experiment=E),
+        "crater_size_tc_sem": var("crater_tc", sz_sem, "1", "standard error of it", experiment=E),
+        "crater_tc_shift": var(
+            "crater_tc",
+            shift,
+            "1",
+            "|mean paired difference of the crater size from the smallest positive tc|",
+            experiment=E,
+        ),
+        "crater_tc_shift_sem": var(
+            "crater_tc", shift_sem, "1", "standard error of the paired difference", experiment=E
+        ),
+        "crater_tc_wall_seconds": var(
+            "crater_tc", wall_tc, "s", f"wall seconds of {Mt} members", experiment=E
+        ),
+        "crater_tc_events": var("crater_tc", ev_tc, "1", "mean events per run", experiment=E),
+        "crater_tc_stop_reasons": var(
+            "crater_tc",
+            np.array(why, dtype=object),
+            "1",
+            "stop reasons (reason:count)",
+            experiment=E,
+        ),
     }
-    coords = {"crater_members": _coord("crater_members", ens, "1", "ensemble members"),
-              "crater_tc": _coord("crater_tc", tcs, U_TIME, "TC model contact time")}
-    attrs = {"crater_tc_reference": tcs[iref], "crater_tc_point": tpoint,
-             "crater_bed_cache": str(bed_cache), "crater_setup_seconds": setup}
+    coords = {
+        "crater_members": _coord("crater_members", ens, "1", "ensemble members"),
+        "crater_tc": _coord("crater_tc", tcs, U_TIME, "TC model contact time"),
+    }
+    attrs = {
+        "crater_tc_reference": tcs[iref],
+        "crater_tc_point": tpoint,
+        "crater_bed_cache": str(bed_cache),
+        "crater_setup_seconds": setup,
+    }
     return data, coords, rows, attrs
 
 
@@ -762,17 +1074,27 @@ def _warm():
     st, _ = packing.make_packing(60, 0.3, None, "rsa", 0, velocities="speed", v0=1.0)
     run(st, until_mean_collisions=2, progress=False)
     run(st, xi=0.5, tc=1e-4, until_mean_collisions=2, progress=False)
-    run(st.replace(boundary="periodic"), xi=0.9, tc=1e-6, until_mean_collisions=2,
-        sample_times=[0.01], on_sample=lambda *a: None, progress=False)
-    pair = make_state([0.0, -0.5], [0.0, 0.05], [0.0, 1.0], [0.0, 0.0], [0.1, 0.001],
-                      [1e6, 1.0], boundary="open")
+    run(
+        st.replace(boundary="periodic"),
+        xi=0.9,
+        tc=1e-6,
+        until_mean_collisions=2,
+        sample_times=[0.01],
+        on_sample=lambda *a: None,
+        progress=False,
+    )
+    pair = make_state(
+        [0.0, -0.5], [0.0, 0.05], [0.0, 1.0], [0.0, 0.0], [0.1, 0.001], [1e6, 1.0], boundary="open"
+    )
     run(pair, progress=False)
 
 
-def build(quick=False, sizes=None, seed=SEED, bed_cache="results/packings",
-          experiments=None, log=None):
+def build(
+    quick=False, sizes=None, seed=SEED, bed_cache="results/packings", experiments=None, log=None
+):
     """Run the experiments; return (Dataset, rows of the table)."""
     import xarray as xr
+
     from .. import __version__, source_hash
     from ..scenes import git_commit
 
@@ -783,16 +1105,25 @@ def build(quick=False, sizes=None, seed=SEED, bed_cache="results/packings",
     _warm()
     seeds = {e: int(seed) + SEED_OFFSETS.get(e, 0) for e in EXPERIMENTS}
     data, coords, rows = {}, {}, []
-    attrs = {"title": "error against run time (work-precision) of the hard-disk experiments",
-             "source": "engine.reports.worktime", "Conventions": "CF-1.8",
-             "quick": int(bool(quick)), "sizes": json.dumps({e: sz[e] for e in todo}),
-             "experiments": ",".join(todo), "seed": int(seed),
-             "engine_version": __version__, "engine_source_hash": source_hash(),
-             "git_commit": git_commit(), "load_average": np.array(load, np.float64),
-             "cpu_count": os.cpu_count() or 0, "python_version": platform.python_version(),
-             "numpy_version": np.__version__, "platform": platform.platform(),
-             "wall_seconds_definition": "perf_counter around the engine calls, compilation "
-             "and random starts excluded (see engine/reports/worktime.py)"}
+    attrs = {
+        "title": "error against run time (work-precision) of the hard-disk experiments",
+        "source": "engine.reports.worktime",
+        "Conventions": "CF-1.8",
+        "quick": int(bool(quick)),
+        "sizes": json.dumps({e: sz[e] for e in todo}),
+        "experiments": ",".join(todo),
+        "seed": int(seed),
+        "engine_version": __version__,
+        "engine_source_hash": source_hash(),
+        "git_commit": git_commit(),
+        "load_average": np.array(load, np.float64),
+        "cpu_count": os.cpu_count() or 0,
+        "python_version": platform.python_version(),
+        "numpy_version": np.__version__,
+        "platform": platform.platform(),
+        "wall_seconds_definition": "perf_counter around the engine calls, compilation "
+        "and random starts excluded (see engine/reports/worktime.py)",
+    }
     for e in EXPERIMENTS:
         attrs[f"seed_{e}"] = seeds[e]
     for e in todo:
@@ -822,55 +1153,76 @@ def build(quick=False, sizes=None, seed=SEED, bed_cache="results/packings",
         if log is not None:
             log(f"{e}: {_time.perf_counter() - t0:.1f} s")
     attrs["total_seconds"] = _time.perf_counter() - t_all
-    attrs["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    attrs["created"] = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
     ds = xr.Dataset(data_vars=data, coords=coords, attrs=attrs)
     return ds, rows
 
 
 def markdown(ds, rows) -> str:
     a = ds.attrs
-    lines = ["# Error against run time", "",
-             f"engine {a['engine_version']} (source {a['engine_source_hash']}, git "
-             f"{a['git_commit']}), created {a['created']}, "
-             f"{'quick' if a['quick'] else 'full'} sizes, base seed {a['seed']} "
-             f"(experiment seeds: " + ", ".join(f"{e} {a['seed_' + e]}" for e in EXPERIMENTS)
-             + f"); load average at start {', '.join(f'{x:.2f}' for x in a['load_average'])} "
-             f"on {a['cpu_count']} CPUs; whole report {a['total_seconds']:.0f} s.", "",
-             "Wall seconds: perf_counter around the engine calls (compilation and random "
-             "starts excluded); where a knob value continues a trajectory (K, collisions) the "
-             "seconds are those spent up to it.  ± is the standard error over members where "
-             "there is one.  See engine/reports/worktime.py for every definition.", "",
-             "| experiment | knob | value | error measure | error | ± | wall s |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        "# Error against run time",
+        "",
+        f"engine {a['engine_version']} (source {a['engine_source_hash']}, git "
+        f"{a['git_commit']}), created {a['created']}, "
+        f"{'quick' if a['quick'] else 'full'} sizes, base seed {a['seed']} "
+        f"(experiment seeds: "
+        + ", ".join(f"{e} {a['seed_' + e]}" for e in EXPERIMENTS)
+        + f"); load average at start {', '.join(f'{x:.2f}' for x in a['load_average'])} "
+        f"on {a['cpu_count']} CPUs; whole report {a['total_seconds']:.0f} s.",
+        "",
+        "Wall seconds: perf_counter around the engine calls (compilation and random "
+        "starts excluded); where a knob value continues a trajectory (K, collisions) the "
+        "seconds are those spent up to it.  ± is the standard error over members where "
+        "there is one.  See engine/reports/worktime.py for every definition.",
+        "",
+        "| experiment | knob | value | error measure | error | ± | wall s |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
-        lines.append(f"| {r['experiment']} | {r['knob']} | {fmt(r['value'])} | "
-                     f"{cell(r['measure'])} | {fmt(r['error'])} | {fmt(r['sem'])} | "
-                     f"{r['wall']:.3g} |")
+        lines.append(
+            f"| {r['experiment']} | {r['knob']} | {fmt(r['value'])} | "
+            f"{cell(r['measure'])} | {fmt(r['error'])} | {fmt(r['sem'])} | "
+            f"{r['wall']:.3g} |"
+        )
     notes = []
     if "scat_mass_ratio_floor" in a:
-        notes.append(f"scattering: |θ − θ_exact| has the floor of the finite mass ratio "
-                     f"m2/m1 = {a['scat_mass_ratio_floor']:g} (physics, not error).")
+        notes.append(
+            f"scattering: |θ − θ_exact| has the floor of the finite mass ratio "
+            f"m2/m1 = {a['scat_mass_ratio_floor']:g} (physics, not error)."
+        )
     if "gas_ks_floor" in ds:
-        notes.append(f"gas: the KS floor of the pooled sample is "
-                     f"{float(ds.gas_ks_floor[0]):.3g} (0.8687/√n).")
+        notes.append(
+            f"gas: the KS floor of the pooled sample is "
+            f"{float(ds.gas_ks_floor[0]):.3g} (0.8687/√n)."
+        )
     if "energy_rel_error" in ds:
         c = ds.energy_collisions.values.astype(float)
         er = ds.energy_rel_error.values
         ok = er > 0
         if ok.sum() >= 2:
             slope = np.polyfit(np.log(c[ok]), np.log(er[ok]), 1)[0]
-            notes.append(f"energy: |E/E0 − 1| grows like collisions^{slope:.2f} "
-                         f"(a random walk of round-off would give 0.5); "
-                         f"{er[-1]:.3g} after {c[-1]:.0e} collisions, "
-                         f"{er[-1] / c[-1]:.2g} per collision.")
+            notes.append(
+                f"energy: |E/E0 − 1| grows like collisions^{slope:.2f} "
+                f"(a random walk of round-off would give 0.5); "
+                f"{er[-1]:.3g} after {c[-1]:.0e} collisions, "
+                f"{er[-1] / c[-1]:.2g} per collision."
+            )
     if "hcs_gamma_theory" in ds:
-        notes.append("hcs: γ_GD = " + ", ".join(
-            f"{float(g):.4f} (ξ = {float(x):g})"
-            for x, g in zip(ds.hcs_xi.values, ds.hcs_gamma_theory.values))
-            + "; measured γ = " + ", ".join(
-            f"{float(g):.4f} ± {float(s):.4f} (ξ = {float(x):g}, N = {int(nn)})"
-            for x, gg, ss in zip(ds.hcs_xi.values, ds.hcs_gamma.values, ds.hcs_gamma_sem.values)
-            for nn, g, s in zip(ds.hcs_N.values, gg, ss)) + ".")
+        notes.append(
+            "hcs: γ_GD = "
+            + ", ".join(
+                f"{float(g):.4f} (ξ = {float(x):g})"
+                for x, g in zip(ds.hcs_xi.values, ds.hcs_gamma_theory.values)
+            )
+            + "; measured γ = "
+            + ", ".join(
+                f"{float(g):.4f} ± {float(s):.4f} (ξ = {float(x):g}, N = {int(nn)})"
+                for x, gg, ss in zip(ds.hcs_xi.values, ds.hcs_gamma.values, ds.hcs_gamma_sem.values)
+                for nn, g, s in zip(ds.hcs_N.values, gg, ss)
+            )
+            + "."
+        )
     for k in ("gas", "mix", "energy", "haff", "hcs"):
         if f"{k}_stop_reasons" in a:
             notes.append(f"{k} stop reasons: {a[k + '_stop_reasons']}.")
@@ -881,6 +1233,7 @@ def markdown(ds, rows) -> str:
 
 def write(ds, rows, out_nc=None, out_md=None, out_png=None):
     from ..io import to_netcdf, write_text
+
     if out_nc:
         to_netcdf(ds, out_nc)
     if out_md:

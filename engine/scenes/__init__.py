@@ -84,6 +84,22 @@ for _name in SCENES:
     globals()[_name].__doc__ = SCENES[_name].func.__doc__
 
 
-__all__ = ["SCENES", "Param", "Scene", "resolve", "parse_sets", "run_scene", "write_scene",
-           "member_seed", "crater_bed_file", "git_commit", "show", "speed_start", "scattering",
-           "gas", "mixture", "energy_decay", "crater"]
+__all__ = [
+    "SCENES",
+    "Param",
+    "Scene",
+    "resolve",
+    "parse_sets",
+    "run_scene",
+    "write_scene",
+    "member_seed",
+    "crater_bed_file",
+    "git_commit",
+    "show",
+    "speed_start",
+    "scattering",
+    "gas",
+    "mixture",
+    "energy_decay",
+    "crater",
+]

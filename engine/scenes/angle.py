@@ -1,8 +1,6 @@
-"""Scene ``scattering``: seed §3.1, figure 1.
-"""
+"""Scene ``scattering``: seed §3.1, figure 1."""
 
 from __future__ import annotations
-
 
 import numpy as np
 
@@ -41,18 +39,30 @@ def _scattering(p):
     theta = np.empty(b.size)
     runs = []
     for k, bk in enumerate(b):
-        st = make_state([0.0, -(R12 + p["gap"])], [0.0, bk], [0.0, v], [0.0, 0.0], [r1, r2],
-                        [m1, m2], boundary="open")
+        st = make_state(
+            [0.0, -(R12 + p["gap"])],
+            [0.0, bk],
+            [0.0, v],
+            [0.0, 0.0],
+            [r1, r2],
+            [m1, m2],
+            boundary="open",
+        )
         res = run(st, xi=1.0)
         runs.append(res)
         f = res.state
         theta[k] = theory.scattering_angle(v, 0.0, f.vx[1], f.vy[1])
     data = {
         "theta": var("b", theta, "rad", "measured scattering angle of the light disk"),
-        "theta_exact": var("b", theory.theta_exact(b, R12), "rad",
-                            "infinite-mass law 2 arccos(b/R12)"),
-        "theta_two_body": var("b", theory.theta_two_body(b, R12, m1, m2), "rad",
-                               "two-body law atan2(sin chi, cos chi + m2/m1)"),
+        "theta_exact": var(
+            "b", theory.theta_exact(b, R12), "rad", "infinite-mass law 2 arccos(b/R12)"
+        ),
+        "theta_two_body": var(
+            "b",
+            theory.theta_two_body(b, R12, m1, m2),
+            "rad",
+            "two-body law atan2(sin chi, cos chi + m2/m1)",
+        ),
     }
     coords = {"b": ("b", b, {"units": U_LEN, "long_name": "impact parameter"})}
     attrs = provenance("scattering", p, runs, True, {"R12": R12})

@@ -1,12 +1,11 @@
-"""Scene ``energy_decay``: seed §3.4, figure 4.
-"""
+"""Scene ``energy_decay``: seed §3.4, figure 4."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from .speeds import speed_start
 from .provenance import U_EN, U_MASS, U_TIME, dataset, provenance, species_coord, var
+from .speeds import speed_start
 
 
 def _energy_decay(p):
@@ -46,25 +45,37 @@ def _energy_decay(p):
     k = [0]
 
     def on_sample(t, s, c):
-        e = 0.5 * s.mass * (s.vx ** 2 + s.vy ** 2)
+        e = 0.5 * s.mass * (s.vx**2 + s.vy**2)
         i = k[0]
         e_species[i] = [e[sp == 0].mean(), e[sp == 1].mean()]
         e_all[i] = e.mean()
         kcoll[i] = c["mean_collisions"]
         k[0] += 1
 
-    res = run(st, xi=xi, xi_wall=xi_wall, tc=tc, until_time=p["t_end"], sample_times=times,
-              on_sample=on_sample)
+    res = run(
+        st,
+        xi=xi,
+        xi_wall=xi_wall,
+        tc=tc,
+        until_time=p["t_end"],
+        sample_times=times,
+        on_sample=on_sample,
+    )
     data = {
         "mean_collisions": var("time", kcoll, "1", "mean pair collisions per disk"),
-        "mean_energy": var(("time", "species"), e_species, U_EN,
-                            "mean kinetic energy of the species"),
+        "mean_energy": var(
+            ("time", "species"), e_species, U_EN, "mean kinetic energy of the species"
+        ),
         "mean_energy_all": var("time", e_all, U_EN, "mean kinetic energy of all disks"),
-        "species_mass": var("species", [p["mass"], p["mass"] * p["mass_ratio"]], U_MASS,
-                             "mass of the species"),
+        "species_mass": var(
+            "species", [p["mass"], p["mass"] * p["mass_ratio"]], U_MASS, "mass of the species"
+        ),
     }
-    coords = {"time": ("time", times, {"units": U_TIME, "long_name": "time"}),
-              "species": species_coord()}
-    attrs = provenance("energy_decay", p, [res], elastic,
-                        {"tc_used": tc, "samples_recorded": int(k[0])})
+    coords = {
+        "time": ("time", times, {"units": U_TIME, "long_name": "time"}),
+        "species": species_coord(),
+    }
+    attrs = provenance(
+        "energy_decay", p, [res], elastic, {"tc_used": tc, "samples_recorded": int(k[0])}
+    )
     return dataset(data, coords, attrs)

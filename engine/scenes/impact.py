@@ -1,5 +1,4 @@
-"""Scene ``crater``: seed §3.5, figures 5–6.
-"""
+"""Scene ``crater``: seed §3.5, figures 5–6."""
 
 from __future__ import annotations
 
@@ -7,9 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
-
 from .. import theory
+from ..errors import InputError
 from .provenance import U_LEN, U_TIME, dataset, member_seed, provenance, var
 
 
@@ -17,6 +15,7 @@ def crater_bed_file(n=1000, seed=0, member=0, root="results/packings") -> Path:
     """The cached bed file a crater scene point of (n, seed, member) reads or makes: for a
     workflow rule's input (see engine.configs.crater_bed_path)."""
     from .. import packing
+
     return packing.crater_bed_path(int(n), member_seed(seed, member), root)
 
 
@@ -60,13 +59,21 @@ def _crater(p):
     xi_wall = xi if p["xi_wall"] is None else p["xi_wall"]
     p = dict(p, xi_wall=xi_wall)
     if min(xi, xi_wall) >= 1.0:
-        raise InputError("scene crater: the run ends when the energy falls to energy_fraction, "
-                         "which needs xi < 1 or xi_wall < 1")
+        raise InputError(
+            "scene crater: the run ends when the energy falls to energy_fraction, "
+            "which needs xi < 1 or xi_wall < 1"
+        )
     bed = packing.crater_bed(p["n"], member_seed(p["seed"], p["member"]), root=p["bed_cache"])
-    st = packing.add_projectile(bed, mass=p["mass_ratio"] * float(bed.mass[0]), v0=p["v0"],
-                                radius_ratio=p["radius_ratio"])
-    kw = dict(xi=xi, xi_wall=xi_wall, tc=p["tc"], until_energy_fraction=p["energy_fraction"],
-              max_events=p["max_events"])
+    st = packing.add_projectile(
+        bed, mass=p["mass_ratio"] * float(bed.mass[0]), v0=p["v0"], radius_ratio=p["radius_ratio"]
+    )
+    kw = dict(
+        xi=xi,
+        xi_wall=xi_wall,
+        tc=p["tc"],
+        until_energy_fraction=p["energy_fraction"],
+        max_events=p["max_events"],
+    )
     res = run(st, **kw)
     runs = [res]
     frames = None
@@ -98,23 +105,40 @@ def _crater(p):
         "x": var("particle", f.x, U_LEN, "final x"),
         "y": var("particle", f.y, U_LEN, "final y"),
         "radius": var("particle", st.radius, U_LEN, "disk radius"),
-        "is_projectile": var("particle", proj, "1", "disk is the projectile",
-                              flag_values=np.array([0, 1], np.int8),
-                              flag_meanings="bed projectile"),
-        "crater_size": var((), size, "1",
-                            "fraction of bed disks displaced by more than 0.1 r"),
+        "is_projectile": var(
+            "particle",
+            proj,
+            "1",
+            "disk is the projectile",
+            flag_values=np.array([0, 1], np.int8),
+            flag_meanings="bed projectile",
+        ),
+        "crater_size": var((), size, "1", "fraction of bed disks displaced by more than 0.1 r"),
     }
     coords = {}
     if frames is not None:
         data["frame_x"] = var(("frame", "particle"), frames[0], U_LEN, "x in the frame")
         data["frame_y"] = var(("frame", "particle"), frames[1], U_LEN, "y in the frame")
-        coords["frame_time"] = ("frame", frames[2], {"units": U_TIME,
-                                                     "long_name": "time of the frame"})
+        coords["frame_time"] = (
+            "frame",
+            frames[2],
+            {"units": U_TIME, "long_name": "time of the frame"},
+        )
     # the attributes describe the run whose final state is recorded (the second, with frames)
-    attrs = provenance("crater", p, [res], False,
-                        {"bed_file": str(packing.crater_bed_path(
-                            p["n"], member_seed(p["seed"], p["member"]), p["bed_cache"])),
-                         "bed_radius": r_bed, "projectile_mass": float(st.mass[-1]),
-                         "projectile_radius": float(st.radius[-1]), "time_final": f.time,
-                         "runs": len(runs)})
+    attrs = provenance(
+        "crater",
+        p,
+        [res],
+        False,
+        {
+            "bed_file": str(
+                packing.crater_bed_path(p["n"], member_seed(p["seed"], p["member"]), p["bed_cache"])
+            ),
+            "bed_radius": r_bed,
+            "projectile_mass": float(st.mass[-1]),
+            "projectile_radius": float(st.radius[-1]),
+            "time_final": f.time,
+            "runs": len(runs),
+        },
+    )
     return dataset(data, coords, attrs)

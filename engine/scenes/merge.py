@@ -116,8 +116,9 @@ def merge_sweep(paths, dims):
         try:
             ds = xr.combine_by_coords(dss, combine_attrs="drop_conflicts")
         except ValueError as exc:
-            raise InputError(f"merge: cannot combine the files along their coordinates: {exc}") \
-                from None
+            raise InputError(
+                f"merge: cannot combine the files along their coordinates: {exc}"
+            ) from None
         ds.attrs = dict(common, merged_files=len(dss), merge_dims="")
         return ds
     if len(set(dims)) != len(dims):
@@ -137,8 +138,10 @@ def merge_sweep(paths, dims):
     for p, ds in zip(paths, dss):
         idx = tuple(int(np.searchsorted(coords[d], ds.attrs[d])) for d in dims)
         if idx in seen:
-            raise InputError(f"merge: {seen[idx]} and {p} are the same point "
-                             + ", ".join(f"{d}={ds.attrs[d]}" for d in dims))
+            raise InputError(
+                f"merge: {seen[idx]} and {p} are the same point "
+                + ", ".join(f"{d}={ds.attrs[d]}" for d in dims)
+            )
         seen[idx] = p
         index.append(idx)
     full = len(index) == int(np.prod(shape))
@@ -146,24 +149,30 @@ def merge_sweep(paths, dims):
     first = dss[0]
     for p, ds in zip(paths[1:], dss[1:]):
         if set(ds.data_vars) != set(first.data_vars):
-            raise InputError(f"merge: {p} holds variables {sorted(ds.data_vars)}, "
-                             f"{paths[0]} holds {sorted(first.data_vars)}")
+            raise InputError(
+                f"merge: {p} holds variables {sorted(ds.data_vars)}, "
+                f"{paths[0]} holds {sorted(first.data_vars)}"
+            )
         for name in first.coords:
             if name not in ds.coords or not _same(ds[name].values, first[name].values):
-                raise InputError(f"merge: coordinate {name!r} differs between {paths[0]} "
-                                 f"and {p}")
+                raise InputError(f"merge: coordinate {name!r} differs between {paths[0]} and {p}")
         for name, v in first.data_vars.items():
             if ds[name].dims != v.dims or ds[name].shape != v.shape:
-                raise InputError(f"merge: variable {name!r} has dims {ds[name].dims} "
-                                 f"{ds[name].shape} in {p} but {v.dims} {v.shape} in "
-                                 f"{paths[0]}")
+                raise InputError(
+                    f"merge: variable {name!r} has dims {ds[name].dims} "
+                    f"{ds[name].shape} in {p} but {v.dims} {v.shape} in "
+                    f"{paths[0]}"
+                )
 
     common, varying = _split_attrs(dss, dims)
     out = {}
     for name, v in first.data_vars.items():
         dtype, fill = _fill_for(v.dtype, full)
-        arr = np.empty(shape + v.shape, dtype=dtype) if fill is None else \
-            np.full(shape + v.shape, fill, dtype=dtype)
+        arr = (
+            np.empty(shape + v.shape, dtype=dtype)
+            if fill is None
+            else np.full(shape + v.shape, fill, dtype=dtype)
+        )
         for ds, idx in zip(dss, index):
             arr[idx] = ds[name].values
         attrs = dict(v.attrs)
@@ -179,8 +188,7 @@ def merge_sweep(paths, dims):
         is_text = any(issubclass(t, str) for t in kinds)
         if is_text:
             arr = np.full(shape, "", dtype=object)
-        elif all(issubclass(t, (int, np.integer)) for t in kinds) and full \
-                and None not in vals:
+        elif all(issubclass(t, (int, np.integer)) for t in kinds) and full and None not in vals:
             arr = np.zeros(shape, dtype=np.int64)
         else:
             arr = np.full(shape, np.nan)

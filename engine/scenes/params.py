@@ -1,5 +1,4 @@
-"""Scene parameters: their type, check and default (see :mod:`engine.scenes`).
-"""
+"""Scene parameters: their type, check and default (see :mod:`engine.scenes`)."""
 
 from __future__ import annotations
 
@@ -9,7 +8,6 @@ import math
 import numpy as np
 
 from ..errors import InputError
-
 
 #: default impact parameters of the scattering scene: 0 to 0.12 in steps of 0.001 (R12 = 0.101)
 B_DEFAULT = tuple(float(v) for v in np.round(np.linspace(0.0, 0.12, 121), 12))
@@ -61,13 +59,16 @@ class Param:
             else:  # pragma: no cover - a programming error in the tables below
                 raise AssertionError(self.kind)
         except (TypeError, ValueError):
-            what = {"int": "an integer", "float": "a finite number",
-                    "float_or_none": "a finite number or 'none'",
-                    "floats": "comma-separated finite numbers or start:stop:count",
-                    "str": "a non-empty string"}[self.kind]
+            what = {
+                "int": "an integer",
+                "float": "a finite number",
+                "float_or_none": "a finite number or 'none'",
+                "floats": "comma-separated finite numbers or start:stop:count",
+                "str": "a non-empty string",
+            }[self.kind]
             raise InputError(f"{where} must be {what}, got {value!r}") from None
         if self.ok is not None and v is not None and not self.ok(v):
-            raise InputError(f"{where} must be {self.must}, got {fmt(v)}")
+            raise InputError(f"{where} must be {self.must}, got {param_text(v)}")
         return v
 
 
@@ -88,10 +89,11 @@ def parse_floats(value) -> tuple:
     return tuple(float(v) for v in vals)
 
 
-def fmt(v) -> str:
+def param_text(v) -> str:
     if isinstance(v, tuple):
-        return ",".join(f"{x:g}" for x in v) if len(v) <= 8 else \
-            f"{len(v)} values {v[0]:g}..{v[-1]:g}"
+        return (
+            ",".join(f"{x:g}" for x in v) if len(v) <= 8 else f"{len(v)} values {v[0]:g}..{v[-1]:g}"
+        )
     if isinstance(v, float):
         return f"{v:g}"
     return str(v)
@@ -110,17 +112,22 @@ def P(name, default, kind, help, check=None):
 
 
 def common_params():
-    return [P("seed", 0, "int", "base seed of the experiment", COUNT0),
-            P("member", 0, "int", "ensemble member (its own random stream)", COUNT0)]
+    return [
+        P("seed", 0, "int", "base seed of the experiment", COUNT0),
+        P("member", 0, "int", "ensemble member (its own random stream)", COUNT0),
+    ]
 
 
 def gas_params(mass_ratio):
-    ps = [P("n", 1000, "int", "number of disks", (lambda v: v >= 2, "an integer >= 2")),
-          P("radius", 0.001, "float", "disk radius r", POSITIVE),
-          P("mass", 1.0, "float", "mass m (of the light disks, m0)", POSITIVE)]
+    ps = [
+        P("n", 1000, "int", "number of disks", (lambda v: v >= 2, "an integer >= 2")),
+        P("radius", 0.001, "float", "disk radius r", POSITIVE),
+        P("mass", 1.0, "float", "mass m (of the light disks, m0)", POSITIVE),
+    ]
     if mass_ratio is not None:
-        ps += [P("mass_ratio", mass_ratio, "float", "heavy/light mass",
-                  (lambda v: v >= 1, ">= 1")),
-               P("fraction_heavy", 0.5, "float", "fraction of heavy disks", OPEN_UNIT)]
+        ps += [
+            P("mass_ratio", mass_ratio, "float", "heavy/light mass", (lambda v: v >= 1, ">= 1")),
+            P("fraction_heavy", 0.5, "float", "fraction of heavy disks", OPEN_UNIT),
+        ]
     ps += [P("v0", 1.0, "float", "initial speed of every disk (random directions)", POSITIVE)]
     return ps

@@ -13,7 +13,6 @@ import numpy as np
 
 from .. import __version__, source_hash
 
-
 U_LEN = "box length"
 U_VEL = "box length / time unit"
 U_MASS = "mass unit"
@@ -33,13 +32,21 @@ def git_commit() -> str:
     engine/ has changes not in HEAD; ``unknown`` when git or the repository is missing."""
     here = Path(__file__).resolve().parents[1]  # engine/
     try:
-        head = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True,
-                              text=True, timeout=10)
+        head = subprocess.run(
+            ["git", "-C", str(here), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
         if head.returncode != 0:
             return "unknown"
         commit = head.stdout.strip()
-        diff = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--", "."],
-                              capture_output=True, text=True, timeout=10)
+        diff = subprocess.run(
+            ["git", "-C", str(here), "status", "--porcelain", "--", "."],
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
         if diff.returncode == 0 and diff.stdout.strip():
             commit += "-dirty"
         return commit
@@ -53,8 +60,12 @@ def var(dims, data, units, long_name, **extra):
     return (dims, np.asarray(data), attrs)
 
 
-_SPECIES_ATTRS = {"long_name": "species", "units": "1", "flag_values": np.array([0, 1], np.int8),
-                  "flag_meanings": "light heavy"}
+_SPECIES_ATTRS = {
+    "long_name": "species",
+    "units": "1",
+    "flag_values": np.array([0, 1], np.int8),
+    "flag_meanings": "light heavy",
+}
 
 
 def species_coord():
@@ -63,9 +74,12 @@ def species_coord():
 
 def provenance(name, p, runs, xi_all_one, extra=None) -> dict:
     """Global attributes: scene, parameters, seeds, engine and run records (module doc)."""
-    attrs = {"title": f"hard-disk scene {name}", "scene": name,
-             "source": "engine.scenes (event-driven hard disks; Lauten's five experiments)",
-             "Conventions": "CF-1.8"}
+    attrs = {
+        "title": f"hard-disk scene {name}",
+        "scene": name,
+        "source": "engine.scenes (event-driven hard disks; Lauten's five experiments)",
+        "Conventions": "CF-1.8",
+    }
     for k, v in p.items():
         if v is None:  # netCDF has no null attribute; the scenes resolve their Nones first
             v = "none"
@@ -88,10 +102,11 @@ def provenance(name, p, runs, xi_all_one, extra=None) -> dict:
     reasons = sorted({r.stop_reason for r in runs})
     attrs["stop_reason"] = ",".join(reasons)
     attrs.update(extra or {})
-    attrs["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    attrs["created"] = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
     return attrs
 
 
 def dataset(data_vars, coords, attrs):
     import xarray as xr
+
     return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)

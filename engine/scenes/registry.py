@@ -35,54 +35,159 @@ class Scene:
         for q in self.params:
             if q.name == key:
                 return q
-        raise InputError(f"scene {self.name} has no parameter {key!r}; its parameters are "
-                         + ", ".join(q.name for q in self.params))
+        raise InputError(
+            f"scene {self.name} has no parameter {key!r}; its parameters are "
+            + ", ".join(q.name for q in self.params)
+        )
 
 
 SCENES = {
-    "scattering": Scene("scattering", _scattering, tuple([
-        P("b", B_DEFAULT, "floats", "impact parameters (list)", (
-            lambda v: all(x >= 0 for x in v), "impact parameters >= 0")),
-        P("r1", 0.1, "float", "radius of the heavy disk", POSITIVE),
-        P("m1", 1e6, "float", "mass of the heavy disk", POSITIVE),
-        P("r2", 0.001, "float", "radius of the light disk", POSITIVE),
-        P("m2", 1.0, "float", "mass of the light disk", POSITIVE),
-        P("v", 1.0, "float", "speed of the light disk (along +x)", POSITIVE),
-        P("gap", 0.1, "float", "initial distance between the disks' surfaces along x", POSITIVE),
-    ] + common_params()), "seed §3.1, figure 1: scattering angle against impact parameter"),
-    "gas": Scene("gas", _gas, tuple(gas_params(None) + [
-        P("mean_collisions", 50.0, "float", "run until this many collisions per disk", POSITIVE),
-    ] + common_params()), "seed §3.2, figure 2: speed distribution of a gas"),
-    "mixture": Scene("mixture", _mixture, tuple(gas_params(4.0) + [
-        P("mean_collisions", 50.0, "float", "run until this many collisions per disk", POSITIVE),
-    ] + common_params()), "seed §3.3, figure 3: speed distributions of a two-mass mixture"),
-    "energy_decay": Scene("energy_decay", _energy_decay, tuple(gas_params(4.0) + [
-        P("xi", 1.0, "float", "restitution of pair collisions", UNIT),
-        P("xi_wall", None, "float_or_none", "restitution of the walls (none: same as xi)",
-           UNIT),
-        P("tc", 1e-8, "float", "TC model contact time where xi < 1", NONNEG),
-        P("t_end", 20.0, "float", "end time", POSITIVE),
-        P("samples", 201, "int", "number of sample times in [0, t_end]",
-           (lambda v: v >= 2, "an integer >= 2")),
-    ] + common_params()), "seed §3.4, figure 4: mean kinetic energies over time"),
-    "crater": Scene("crater", _crater, tuple([
-        P("n", 1000, "int", "number of bed disks", (lambda v: v >= 1, "an integer >= 1")),
-        P("mass_ratio", 25.0, "float", "projectile mass M / bed disk mass m", POSITIVE),
-        P("radius_ratio", 5.0, "float", "projectile radius R / bed disk radius r", POSITIVE),
-        P("v0", 5.0, "float", "projectile speed, downward (negative: upward)",
-           (lambda v: v != 0, "non-zero")),
-        P("xi", 0.5, "float", "restitution of pair collisions", UNIT),
-        P("xi_wall", None, "float_or_none", "restitution of the walls (none: same as xi)",
-           UNIT),
-        P("tc", 1e-6, "float", "TC model contact time", NONNEG),
-        P("energy_fraction", 0.1, "float", "stop when this fraction of the energy is left",
-           OPEN_UNIT),
-        P("max_events", 100_000_000, "int", "guard: stop after this many events",
-           (lambda v: v >= 1, "an integer >= 1")),
-        P("snapshots", 0, "int", "frames of positions to record (0: none)", COUNT0),
-        P("bed_cache", "results/packings", "str", "folder of the cached beds"),
-    ] + common_params()), "seed §3.5, figures 5-6: crater size of a projectile impact"),
+    "scattering": Scene(
+        "scattering",
+        _scattering,
+        tuple(
+            [
+                P(
+                    "b",
+                    B_DEFAULT,
+                    "floats",
+                    "impact parameters (list)",
+                    (lambda v: all(x >= 0 for x in v), "impact parameters >= 0"),
+                ),
+                P("r1", 0.1, "float", "radius of the heavy disk", POSITIVE),
+                P("m1", 1e6, "float", "mass of the heavy disk", POSITIVE),
+                P("r2", 0.001, "float", "radius of the light disk", POSITIVE),
+                P("m2", 1.0, "float", "mass of the light disk", POSITIVE),
+                P("v", 1.0, "float", "speed of the light disk (along +x)", POSITIVE),
+                P(
+                    "gap",
+                    0.1,
+                    "float",
+                    "initial distance between the disks' surfaces along x",
+                    POSITIVE,
+                ),
+            ]
+            + common_params()
+        ),
+        "seed §3.1, figure 1: scattering angle against impact parameter",
+    ),
+    "gas": Scene(
+        "gas",
+        _gas,
+        tuple(
+            gas_params(None)
+            + [
+                P(
+                    "mean_collisions",
+                    50.0,
+                    "float",
+                    "run until this many collisions per disk",
+                    POSITIVE,
+                ),
+            ]
+            + common_params()
+        ),
+        "seed §3.2, figure 2: speed distribution of a gas",
+    ),
+    "mixture": Scene(
+        "mixture",
+        _mixture,
+        tuple(
+            gas_params(4.0)
+            + [
+                P(
+                    "mean_collisions",
+                    50.0,
+                    "float",
+                    "run until this many collisions per disk",
+                    POSITIVE,
+                ),
+            ]
+            + common_params()
+        ),
+        "seed §3.3, figure 3: speed distributions of a two-mass mixture",
+    ),
+    "energy_decay": Scene(
+        "energy_decay",
+        _energy_decay,
+        tuple(
+            gas_params(4.0)
+            + [
+                P("xi", 1.0, "float", "restitution of pair collisions", UNIT),
+                P(
+                    "xi_wall",
+                    None,
+                    "float_or_none",
+                    "restitution of the walls (none: same as xi)",
+                    UNIT,
+                ),
+                P("tc", 1e-8, "float", "TC model contact time where xi < 1", NONNEG),
+                P("t_end", 20.0, "float", "end time", POSITIVE),
+                P(
+                    "samples",
+                    201,
+                    "int",
+                    "number of sample times in [0, t_end]",
+                    (lambda v: v >= 2, "an integer >= 2"),
+                ),
+            ]
+            + common_params()
+        ),
+        "seed §3.4, figure 4: mean kinetic energies over time",
+    ),
+    "crater": Scene(
+        "crater",
+        _crater,
+        tuple(
+            [
+                P("n", 1000, "int", "number of bed disks", (lambda v: v >= 1, "an integer >= 1")),
+                P("mass_ratio", 25.0, "float", "projectile mass M / bed disk mass m", POSITIVE),
+                P(
+                    "radius_ratio",
+                    5.0,
+                    "float",
+                    "projectile radius R / bed disk radius r",
+                    POSITIVE,
+                ),
+                P(
+                    "v0",
+                    5.0,
+                    "float",
+                    "projectile speed, downward (negative: upward)",
+                    (lambda v: v != 0, "non-zero"),
+                ),
+                P("xi", 0.5, "float", "restitution of pair collisions", UNIT),
+                P(
+                    "xi_wall",
+                    None,
+                    "float_or_none",
+                    "restitution of the walls (none: same as xi)",
+                    UNIT,
+                ),
+                P("tc", 1e-6, "float", "TC model contact time", NONNEG),
+                P(
+                    "energy_fraction",
+                    0.1,
+                    "float",
+                    "stop when this fraction of the energy is left",
+                    OPEN_UNIT,
+                ),
+                P(
+                    "max_events",
+                    100_000_000,
+                    "int",
+                    "guard: stop after this many events",
+                    (lambda v: v >= 1, "an integer >= 1"),
+                ),
+                P("snapshots", 0, "int", "frames of positions to record (0: none)", COUNT0),
+                P("bed_cache", "results/packings", "str", "folder of the cached beds"),
+            ]
+            + common_params()
+        ),
+        "seed §3.5, figures 5-6: crater size of a projectile impact",
+    ),
 }
+
 
 def resolve(name, overrides=None) -> dict:
     """The full, checked parameter dict of scene ``name``: defaults with ``overrides`` (a dict
@@ -117,6 +222,7 @@ def run_scene(name, **overrides):
 def write_scene(name, out, **overrides):
     """Run scene ``name`` and write its Dataset to ``out`` atomically; return the Dataset."""
     from ..io import to_netcdf
+
     ds = run_scene(name, **overrides)
     to_netcdf(ds, out)
     return ds

@@ -1,5 +1,4 @@
-"""``show``: what made a scene file, its parameters and key results.
-"""
+"""``show``: what made a scene file, its parameters and key results."""
 
 from __future__ import annotations
 
@@ -10,8 +9,7 @@ import numpy as np
 
 from .. import theory
 from ..errors import InputError
-
-from .params import fmt
+from .params import param_text
 from .registry import SCENES
 
 
@@ -32,10 +30,14 @@ def _stat(values):
 def _par(ds, name) -> str:
     """A parameter's value: its attribute, or the range of a merge coordinate."""
     if name in ds.attrs:
-        return fmt(ds.attrs[name])
+        return param_text(ds.attrs[name])
     if name in ds.coords:
         v = ds[name].values
-        return f"{fmt(float(v.min()))}..{fmt(float(v.max()))}" if v.size > 1 else fmt(v[0])
+        return (
+            f"{param_text(float(v.min()))}..{param_text(float(v.max()))}"
+            if v.size > 1
+            else param_text(v[0])
+        )
     return "?"
 
 
@@ -44,11 +46,15 @@ def _results(ds) -> list[str]:
     out = []
     if scene == "scattering":
         th, tb, te = _flat(ds.theta), _flat(ds.theta_two_body), _flat(ds.theta_exact)
-        out.append(f"{th.size} impact parameters, b in [{float(ds.b.min()):g}, "
-                   f"{float(ds.b.max()):g}], R12 = {ds.attrs.get('R12', float('nan')):g}")
+        out.append(
+            f"{th.size} impact parameters, b in [{float(ds.b.min()):g}, "
+            f"{float(ds.b.max()):g}], R12 = {ds.attrs.get('R12', float('nan')):g}"
+        )
         out.append(f"max |theta - theta_two_body| = {np.nanmax(np.abs(th - tb)):.3g} rad")
-        out.append(f"max |theta - theta_exact|    = {np.nanmax(np.abs(th - te)):.3g} rad "
-                   "(finite mass ratio: ~ m2/m1)")
+        out.append(
+            f"max |theta - theta_exact|    = {np.nanmax(np.abs(th - te)):.3g} rad "
+            "(finite mass ratio: ~ m2/m1)"
+        )
     elif scene in ("gas", "mixture"):
         kT = _flat(ds.kT)
         out.append(f"kT = {_stat(kT)}")
@@ -56,18 +62,24 @@ def _results(ds) -> list[str]:
             m = float(ds.attrs.get("mass", 1.0))
             v = ds.speed.values.reshape(-1, ds.sizes["particle"])
             ks = [theory.ks_distance(row[np.isfinite(row)], m, t) for row, t in zip(v, kT)]
-            out.append(f"<v> = {_stat(v.mean(axis=-1))}, theory sqrt(pi kT/2m) = "
-                       f"{float(np.mean(theory.mb_mean_speed(m, kT))):.6g}")
-            out.append(f"KS distance to 2D Maxwell-Boltzmann = {_stat(ks)} (noise floor "
-                       f"~{0.87 / math.sqrt(ds.sizes['particle']):.3g})")
+            out.append(
+                f"<v> = {_stat(v.mean(axis=-1))}, theory sqrt(pi kT/2m) = "
+                f"{float(np.mean(theory.mb_mean_speed(m, kT))):.6g}"
+            )
+            out.append(
+                f"KS distance to 2D Maxwell-Boltzmann = {_stat(ks)} (noise floor "
+                f"~{0.87 / math.sqrt(ds.sizes['particle']):.3g})"
+            )
         else:
             masses = _flat(ds.species_mass)[:2]
             for s, label in enumerate(("light", "heavy")):
                 mv = ds.mean_speed.isel(species=s).values
                 me = ds.mean_energy.isel(species=s).values
                 v_th = float(np.mean(theory.mb_mean_speed(masses[s], kT)))
-                out.append(f"{label} (m = {masses[s]:g}): <v> = {_stat(mv)} (theory "
-                           f"{v_th:.4f}), <E> = {_stat(me)} (theory {float(np.mean(kT)):.4f})")
+                out.append(
+                    f"{label} (m = {masses[s]:g}): <v> = {_stat(mv)} (theory "
+                    f"{v_th:.4f}), <E> = {_stat(me)} (theory {float(np.mean(kT)):.4f})"
+                )
     elif scene == "energy_decay":
         e = ds.mean_energy
         ea = ds.mean_energy_all
@@ -75,22 +87,29 @@ def _results(ds) -> list[str]:
         # a run that stopped early (collapse) leaves its later samples NaN
         finite = np.isfinite(ea.transpose("time", ...).values.reshape(t.size, -1)).any(axis=1)
         last = int(np.flatnonzero(finite).max()) if finite.any() else 0
-        out.append(f"xi = {_par(ds, 'xi')}, xi_wall = {_par(ds, 'xi_wall')}, "
-                   f"tc used = {_par(ds, 'tc_used')}, {t.size} samples in "
-                   f"[{t[0]:g}, {t[-1]:g}]")
+        out.append(
+            f"xi = {_par(ds, 'xi')}, xi_wall = {_par(ds, 'xi_wall')}, "
+            f"tc used = {_par(ds, 'tc_used')}, {t.size} samples in "
+            f"[{t[0]:g}, {t[-1]:g}]"
+        )
         for i, what in ((0, "start"), (last, "end")):
             el = e.isel(time=i, species=0).values
             eh = e.isel(time=i, species=1).values
-            out.append(f"t = {t[i]:g} ({what}): <E>_light = {_stat(el)}, <E>_heavy = "
-                       f"{_stat(eh)}, <E> = {_stat(ea.isel(time=i).values)}, collisions/disk = "
-                       f"{_stat(ds.mean_collisions.isel(time=i).values)}")
+            out.append(
+                f"t = {t[i]:g} ({what}): <E>_light = {_stat(el)}, <E>_heavy = "
+                f"{_stat(eh)}, <E> = {_stat(ea.isel(time=i).values)}, collisions/disk = "
+                f"{_stat(ds.mean_collisions.isel(time=i).values)}"
+            )
     elif scene == "crater":
-        out.append(f"M/m = {_par(ds, 'mass_ratio')}, R/r = {_par(ds, 'radius_ratio')}, "
-                   f"xi = {_par(ds, 'xi')}, tc = {_par(ds, 'tc')}")
+        out.append(
+            f"M/m = {_par(ds, 'mass_ratio')}, R/r = {_par(ds, 'radius_ratio')}, "
+            f"xi = {_par(ds, 'xi')}, tc = {_par(ds, 'tc')}"
+        )
         out.append(f"crater size = {_stat(ds.crater_size.values)}")
         if "frame" in ds.dims:
-            out.append(f"{ds.sizes['frame']} frames up to t = "
-                       f"{float(np.nanmax(ds.frame_time.values)):.4g}")
+            out.append(
+                f"{ds.sizes['frame']} frames up to t = {float(np.nanmax(ds.frame_time.values)):.4g}"
+            )
     return out
 
 
@@ -112,25 +131,38 @@ def show(path) -> str:
     lines = [f"{path}: scene {scene} ({SCENES[scene].summary})"]
     merged = [d for d in ds.dims if d in ("member",) or d in a.get("merge_dims", "").split(",")]
     if merged:
-        lines.append("merged over " + ", ".join(f"{d} ({ds.sizes[d]})" for d in merged
-                                                  if d in ds.sizes))
-    lines.append(f"made by engine {a.get('engine_version', '?')} (source "
-                 f"{a.get('engine_source_hash', '?')}, git {a.get('git_commit', '?')}), "
-                 f"created {a.get('created', _summ(ds, 'created'))}")
+        lines.append(
+            "merged over " + ", ".join(f"{d} ({ds.sizes[d]})" for d in merged if d in ds.sizes)
+        )
+    lines.append(
+        f"made by engine {a.get('engine_version', '?')} (source "
+        f"{a.get('engine_source_hash', '?')}, git {a.get('git_commit', '?')}), "
+        f"created {a.get('created', _summ(ds, 'created'))}"
+    )
     pars = []
     for q in SCENES[scene].params:
         if q.name in a:
             v = a[q.name]
-            pars.append(f"{q.name}={fmt(tuple(np.atleast_1d(v))) if np.ndim(v) else fmt(v)}")
+            pars.append(
+                f"{q.name}={param_text(tuple(np.atleast_1d(v))) if np.ndim(v) else param_text(v)}"
+            )
         elif q.name in ds.coords or q.name in ds.data_vars:
             pars.append(f"{q.name}=<{ds[q.name].size} values>")
     lines.append("parameters: " + " ".join(pars))
     if "seed_used" in a:
-        lines.append(f"seed {a.get('seed')}, member {a.get('member')} -> seed_used "
-                     f"{a['seed_used']}")
+        lines.append(
+            f"seed {a.get('seed')}, member {a.get('member')} -> seed_used {a['seed_used']}"
+        )
     run = []
-    for k in ("events", "pp_collisions", "wall_collisions", "wall_seconds", "stop_reason",
-              "energy_error", "energy_fraction_final"):
+    for k in (
+        "events",
+        "pp_collisions",
+        "wall_collisions",
+        "wall_seconds",
+        "stop_reason",
+        "energy_error",
+        "energy_fraction_final",
+    ):
         if k in a:
             v = a[k]
             run.append(f"{k} = {v:.3g}" if isinstance(v, float) else f"{k} = {v}")
@@ -156,6 +188,6 @@ def params_table(name) -> str:
     sc = SCENES[name]
     rows = [f"scene {name}: {sc.summary}"]
     for q in sc.params:
-        d = "same as xi" if q.default is None else fmt(q.default)
+        d = "same as xi" if q.default is None else param_text(q.default)
         rows.append(f"  {q.name:16s} {d:24s} {q.help}")
     return "\n".join(rows)

@@ -16,10 +16,20 @@ def speed_start(p, mass_ratio=1.0, fraction_heavy=0.5):
     v0 in a uniformly random direction; a fraction ``fraction_heavy`` has mass
     ``mass_ratio`` × m (species 1)."""
     from .. import packing
-    st, _ = packing.make_packing(p["n"], None, None, "rsa", member_seed(p["seed"], p["member"]),
-                                 radii=np.full(p["n"], p["radius"]), mass=p["mass"],
-                                 mass_ratio=mass_ratio, fraction_heavy=fraction_heavy,
-                                 velocities="speed", v0=p["v0"])
+
+    st, _ = packing.make_packing(
+        p["n"],
+        None,
+        None,
+        "rsa",
+        member_seed(p["seed"], p["member"]),
+        radii=np.full(p["n"], p["radius"]),
+        mass=p["mass"],
+        mass_ratio=mass_ratio,
+        fraction_heavy=fraction_heavy,
+        velocities="speed",
+        v0=p["v0"],
+    )
     return st
 
 
@@ -54,9 +64,13 @@ def _gas(p):
         "speed": var("particle", np.hypot(f.vx, f.vy), U_VEL, "final speed"),
         "kT": var((), kT, U_EN, "temperature kT = E/N (2D: mean kinetic energy per disk)"),
     }
-    attrs = provenance("gas", p, [res], True,
-                        {"time_final": f.time,
-                         "mean_collisions_final": 2.0 * res.pp_collisions / st.n})
+    attrs = provenance(
+        "gas",
+        p,
+        [res],
+        True,
+        {"time_final": f.time, "mean_collisions_final": 2.0 * res.pp_collisions / st.n},
+    )
     return dataset(data, {}, attrs)
 
 
@@ -96,16 +110,26 @@ def _mixture(p):
     data = {
         "speed_initial": var("particle", np.hypot(st.vx, st.vy), U_VEL, "initial speed"),
         "speed": var("particle", np.hypot(f.vx, f.vy), U_VEL, "final speed"),
-        "particle_species": var("particle", sp, "1", "species of the disk",
-                                 flag_values=np.array([0, 1], np.int8),
-                                 flag_meanings="light heavy"),
-        "species_mass": var("species", [p["mass"], p["mass"] * p["mass_ratio"]], U_MASS,
-                             "mass of the species"),
+        "particle_species": var(
+            "particle",
+            sp,
+            "1",
+            "species of the disk",
+            flag_values=np.array([0, 1], np.int8),
+            flag_meanings="light heavy",
+        ),
+        "species_mass": var(
+            "species", [p["mass"], p["mass"] * p["mass_ratio"]], U_MASS, "mass of the species"
+        ),
         "mean_speed": var("species", mv, U_VEL, "final mean speed of the species"),
         "mean_energy": var("species", me, U_EN, "final mean kinetic energy of the species"),
         "kT": var((), kT, U_EN, "temperature kT = E/N (2D: mean kinetic energy per disk)"),
     }
-    attrs = provenance("mixture", p, [res], True,
-                        {"time_final": f.time,
-                         "mean_collisions_final": 2.0 * res.pp_collisions / st.n})
+    attrs = provenance(
+        "mixture",
+        p,
+        [res],
+        True,
+        {"time_final": f.time, "mean_collisions_final": 2.0 * res.pp_collisions / st.n},
+    )
     return dataset(data, {"species": species_coord()}, attrs)

@@ -24,8 +24,28 @@ from .maxwell import (
 )
 from .scattering import scattering_angle, theta_exact, theta_two_body
 
-__all__ = ["mb_speed_pdf", "mb_speed_cdf", "mb_mean_speed", "mb_mean_energy", "temperature",
-           "species_means", "equipartition_kT", "ks_distance", "ks_pvalue", "ks_uniform",
-           "KS_MEAN", "theta_exact", "theta_two_body", "scattering_angle", "displaced",
-           "crater_size", "henderson_g", "enskog_frequency", "haff_B", "haff_tau",
-           "haff_temperature", "cooling_rates", "hcs_temperature_ratio"]
+__all__ = [
+    "mb_speed_pdf",
+    "mb_speed_cdf",
+    "mb_mean_speed",
+    "mb_mean_energy",
+    "temperature",
+    "species_means",
+    "equipartition_kT",
+    "ks_distance",
+    "ks_pvalue",
+    "ks_uniform",
+    "KS_MEAN",
+    "theta_exact",
+    "theta_two_body",
+    "scattering_angle",
+    "displaced",
+    "crater_size",
+    "henderson_g",
+    "enskog_frequency",
+    "haff_B",
+    "haff_tau",
+    "haff_temperature",
+    "cooling_rates",
+    "hcs_temperature_ratio",
+]

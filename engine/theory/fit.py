@@ -1,5 +1,4 @@
-"""Goodness of fit: Kolmogorov–Smirnov distances and p-values (scipy.stats).
-"""
+"""Goodness of fit: Kolmogorov–Smirnov distances and p-values (scipy.stats)."""
 
 from __future__ import annotations
 
@@ -8,7 +7,6 @@ import math
 import numpy as np
 
 from .maxwell import mb_speed_cdf
-
 
 #: ⟨√n D_n⟩ → √(π/2) ln 2 for a sample of the law itself (mean of Kolmogorov's distribution)
 KS_MEAN = math.sqrt(math.pi / 2.0) * math.log(2.0)

@@ -47,11 +47,19 @@ def cooling_rates(T, m, x, alpha, n=1.0, sigma=1.0, chi=1.0):
     T = np.asarray(T, dtype=np.float64)
     m = np.asarray(m, dtype=np.float64)
     x = np.asarray(x, dtype=np.float64)
-    mu = m[None, :] / (m[:, None] + m[None, :])            # mu[i, j] = μ_ji
+    mu = m[None, :] / (m[:, None] + m[None, :])  # mu[i, j] = μ_ji
     s2 = T[:, None] / m[:, None] + T[None, :] / m[None, :]
     a1 = 1.0 + alpha
-    terms = n * x[None, :] * chi * sigma * mu * a1 * np.sqrt(s2) * (
-        2.0 * T[:, None] - mu * a1 * m[:, None] * s2)
+    terms = (
+        n
+        * x[None, :]
+        * chi
+        * sigma
+        * mu
+        * a1
+        * np.sqrt(s2)
+        * (2.0 * T[:, None] - mu * a1 * m[:, None] * s2)
+    )
     return math.sqrt(2.0 * math.pi) * terms.sum(axis=1) / T
 
 
@@ -72,5 +80,13 @@ def hcs_temperature_ratio(m_light, m_heavy, x_heavy, alpha):
 
     if f(1e-6) * f(1e6) > 0:
         raise ValueError("no homogeneous cooling state in (1e-6, 1e6)")
-    return math.exp(brentq(lambda u: f(math.exp(u)), math.log(1e-6), math.log(1e6),
-                           xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+    return math.exp(
+        brentq(
+            lambda u: f(math.exp(u)),
+            math.log(1e-6),
+            math.log(1e6),
+            xtol=1e-15,
+            rtol=4 * np.finfo(float).eps,
+            maxiter=200,
+        )
+    )
