@@ -11,7 +11,7 @@ the cached packings under results/packings/.
 
 from pathlib import Path
 
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
 min_version("8.0")
 
@@ -19,11 +19,10 @@ min_version("8.0")
 configfile: "config/config.yaml"
 
 
-validate(config, "workflow/schemas/config.schema.yaml")
-
-
-# common.smk first (helpers and constants), then this project's rule files in pipeline order,
-# then any other rule file (packings.smk, and later ones such as reports.smk) by name.
+# common.smk first: it checks the config (check_config: the schema, then every value a job
+# would refuse, by the engine's own checks; a bad value stops here with one line and exit
+# status 2) and defines the helpers and constants.  Then this project's rule files in
+# pipeline order, then any other rule file (packings.smk, reports.smk, ...) by name.
 _OWN_RULES = ["common", "engine", "scattering", "gases", "crater", "figures"]
 
 

@@ -13,4 +13,5 @@ dependencies:
   - matplotlib-base >=3.8
   - pillow
   - pyyaml
+  - scipy >=1.11
   - pip

@@ -17,10 +17,119 @@ Output tree (OUT = config["outdir"], default results)::
 
 import ast
 import math
+import sys
 from pathlib import Path
 
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
+
 import engine
+from engine import packing as _packing
+from engine import make_state as _make_state
 from engine import scenes as _scenes
+from engine.errors import InputError
+
+SCHEMA = "workflow/schemas/config.schema.yaml"
+
+
+# ------------------------------------------------------------------------- the config's checks
+
+
+def refuse(key, text):
+    """Stop before any job: one line on stderr naming the config key, exit status 2."""
+    print(f"config error: {key}: {text}", file=sys.stderr)
+    sys.exit(2)
+
+
+def value_checks(config):
+    """(config key, check) pairs: each check calls the engine's own code on what a job would
+    ask of it, so a value the job would refuse is refused now, by the same rule.
+
+    The scenes' parameter checks (engine.scenes.resolve); the start of gas, mixture and
+    energy_decay (n disks of the given radius in the unit box, an area fraction n π r² that
+    random sequential addition reaches: engine.packing.packing_spec, up to RSA_PHI_MAX); the
+    crater bed (engine.packing.packing_spec of crater_bed) and its projectile at every radius
+    ratio (engine.packing.add_projectile).  No bed disk lies above the bed region, so the
+    projectile is checked against the nearest bed any packing can make: one disk touching the
+    region's top right below the projectile.
+    """
+    for exp in ("gas", "mixture", "energy_decay"):
+        c = config[exp]
+        over = dict(c["params"], seed=c["seed"])
+        yield f"{exp}.params", lambda over=over, exp=exp: _fits_box(_scenes.resolve(exp, over))
+    for xi in config["energy_decay"]["xi"]:
+        over = dict(config["energy_decay"]["params"], xi=xi)
+        yield "energy_decay.xi", lambda over=over: _scenes.resolve("energy_decay", over)
+    over = config["scattering"]["params"]
+    yield "scattering.params", lambda: _scenes.resolve("scattering", over)
+
+    c = config["crater"]
+    params = dict(c["params"], seed=c["seed"])
+    points = [("crater.point", dict(c["point"]))] + [
+        (f"crater.sweeps.{k}", {k: v}) for k, values in c["sweeps"].items() for v in values
+    ]
+    for key, point in points:
+        yield key, lambda point=point: _scenes.resolve("crater", dict(params, **point))
+    yield "crater.params.n", lambda: _packing.packing_spec(
+        _scenes.resolve("crater", params)["n"], _packing.CRATER_PHI, _packing.CRATER_REGION,
+        "rsa"
+    )
+    for key, point in points:
+        if "radius_ratio" in point:
+            yield f"{key}.radius_ratio" if key == "crater.point" else key, (
+                lambda point=point: _fits_bed(_scenes.resolve("crater", dict(params, **point)))
+            )
+
+
+def _fits_box(p):
+    """The packing check of the scenes' start (engine.scenes._speed_start): n disks of radius
+    r by random sequential addition in the unit box."""
+    phi = p["n"] * math.pi * p["radius"] ** 2
+    try:
+        _packing.packing_spec(p["n"], phi, None, "rsa")
+    except InputError as e:
+        what = f"n = {p['n']} disks of radius {p['radius']:g}"
+        if phi > _packing.RSA_PHI_MAX:  # the engine's advice (another method) is not the scenes'
+            raise InputError(f"{what} cover phi = n π r² = {phi:.4g} of the box, more than the "
+                             f"{_packing.RSA_PHI_MAX:g} that the start's random sequential "
+                             "addition reaches: lower n or radius") from None
+        raise InputError(f"{what}: {e}") from None
+
+
+def _fits_bed(p):
+    """The projectile check of scene crater on the nearest bed a packing can make."""
+    y1 = _packing.CRATER_REGION[3]
+    r = _packing.bidisperse_radii(p["n"], _packing.CRATER_PHI, _packing.CRATER_REGION)[0]
+    px = _packing.CRATER_POSITION[0]
+    bed = _make_state([px], [y1 - r], [0.0], [0.0], [r], [1.0], boundary="walls")
+    try:
+        _packing.add_projectile(bed, mass=p["mass_ratio"], v0=p["v0"],
+                                radius_ratio=p["radius_ratio"])
+    except InputError as e:
+        raise InputError(f"{p['radius_ratio']:g} with a bed of n = {p['n']} (its disks, of "
+                         f"radius {r:.4g}, reach up to y = {y1:g}): {e}") from None
+
+
+def check_config(config):
+    """The config against SCHEMA (its defaults filled in), then value_checks: the first
+    problem stops the workflow before any job, with one line and exit status 2."""
+    try:
+        validate(config, str(Path(workflow.basedir, SCHEMA)))
+    except WorkflowError as e:
+        err = e.__context__  # jsonschema's ValidationError, which validate() wraps
+        if not hasattr(err, "absolute_path"):
+            raise
+        key = "".join(f"[{k}]" if isinstance(k, int) else f".{k}" for k in err.absolute_path)
+        key = key.lstrip(".") or "(top level)"
+        refuse(key, f"{err.message} (validation against {SCHEMA})")
+    for key, check in value_checks(config):
+        try:
+            check()
+        except InputError as e:
+            refuse(key, str(e))
+
+
+check_config(config)
 
 OUT = config["outdir"].rstrip("/")
 FIGURES = f"{OUT}/figures"

@@ -1,21 +1,21 @@
 """The packing cache: ``results/packings/<name>.nc``, each made by ``python -m engine pack``.
 
-Other rules ask for a packing by its file name, built with engine.configs, for instance::
+Other rules ask for a packing by its file name, built with engine.packing, for instance::
 
-    from engine import configs
+    from engine import packing
     rule crater_run:
-        input: bed=configs.crater_bed_path(1000, seed=1)
+        input: bed=packing.crater_bed_path(1000, seed=1)
         # = results/packings/n1000_phi0.5_region0-1-0-0.5_rsa_seed1.nc
 
-or ``configs.packing_path("results/packings", n, phi, region, method, seed, **options)``.
-The name says everything that made the file, and engine.configs.pack_cli_args reads it back
+or ``packing.packing_path("results/packings", n, phi, region, method, seed, **options)``.
+The name says everything that made the file, and engine.packing.pack_cli_args reads it back
 into the arguments of ``pack``, so this one rule makes every name those functions produce
 (a name not in canonical form is refused when the job is planned).
 """
 
 import shlex
 
-from engine import configs as _packings
+from engine import packing as _packings
 
 _PACKING = "n{n}_phi{phi}_region{region}_{method}_seed{seed}{extra}"
 

@@ -13,7 +13,11 @@ $defs:
   positive: {type: number, exclusiveMinimum: 0}
   unit: {type: number, minimum: 0, maximum: 1}
   open_unit: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
-  seed: {type: integer, minimum: 0, description: base seed of the experiment}
+  seed:
+    type: integer
+    minimum: 0
+    maximum: 9223372036854775807  # 2**63 - 1: files store it as a signed 64-bit integer
+    description: base seed of the experiment
   members:
     type: integer
     minimum: 1
@@ -94,7 +98,7 @@ properties:
             additionalProperties: false
             properties:
               quick: {type: boolean, description: the report's small sizes}
-              seed: {type: integer, minimum: 0}
+              seed: {$ref: "#/$defs/seed"}
               sizes: {type: object, description: overrides of engine.worktime.FULL}
           stability:
             type: object

@@ -2,14 +2,16 @@
 run records (scene crater with snapshots=K): disks to scale, a disk coloured once it has moved
 more than 0.1 r from its start; GIF through matplotlib's PillowWriter."""
 
-import numpy as np
-import xarray as xr
-
-import plotting as P
+from logs import logged
 
 snakemake = globals()["snakemake"]
 
-with P.logged(snakemake):
+with logged(snakemake):
+    import numpy as np
+    import xarray as xr
+
+    import plotting as P
+
     P.setup()
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation, PillowWriter

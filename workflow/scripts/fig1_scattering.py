@@ -1,14 +1,16 @@
 """Figure 1: scattering angle θ(b) of a light disk off a heavy one at rest, with the exact law
 b = R12 cos(θ/2) (seed §3.1) and the residuals against it and against the two-body law."""
 
-import numpy as np
-import xarray as xr
-
-import plotting as P
+from logs import logged
 
 snakemake = globals()["snakemake"]
 
-with P.logged(snakemake):
+with logged(snakemake):
+    import numpy as np
+    import xarray as xr
+
+    import plotting as P
+
     P.setup()
     import matplotlib.pyplot as plt
 

@@ -3,27 +3,26 @@ histograms averaged (error bars: standard error over members), with the 2D Maxwe
 law f(v) = (m v/kT) exp(-m v²/2kT), kT = <E> per disk.  The seed's eq. (1) is the 3D law; it
 is drawn too, to show it does not describe a 2D gas."""
 
-import numpy as np
-import xarray as xr
-
-import plotting as P
-from engine import analysis as A
+from logs import logged
 
 snakemake = globals()["snakemake"]
 
+with logged(snakemake):
+    import numpy as np
+    import xarray as xr
 
-def mb3d(v, m, kT):
-    """The seed's eq. (1): the 3D Maxwell-Boltzmann speed law (not the 2D gas's)."""
-    return 4 * np.pi * (m / (2 * np.pi * kT)) ** 1.5 * v**2 * np.exp(-m * v**2 / (2 * kT))
+    import plotting as P
+    from engine import theory as A
 
+    def mb3d(v, m, kT):
+        """The seed's eq. (1): the 3D Maxwell-Boltzmann speed law (not the 2D gas's)."""
+        return 4 * np.pi * (m / (2 * np.pi * kT)) ** 1.5 * v**2 * np.exp(-m * v**2 / (2 * kT))
 
-def speed_bins(v0, vmax, per_v0=10):
-    """Equal bins from 0 with v0 in the middle of one (the initial delta stays in one bin)."""
-    w = v0 / (per_v0 + 0.5)
-    return np.arange(0.0, vmax + w, w)
+    def speed_bins(v0, vmax, per_v0=10):
+        """Equal bins from 0 with v0 in the middle of one (the initial delta stays in one bin)."""
+        w = v0 / (per_v0 + 0.5)
+        return np.arange(0.0, vmax + w, w)
 
-
-with P.logged(snakemake):
     P.setup()
     import matplotlib.pyplot as plt
 

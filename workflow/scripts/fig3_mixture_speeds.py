@@ -3,18 +3,20 @@ start and at the end, with each species' 2D Maxwell-Boltzmann law at the common 
 kT = <E> per disk (equipartition), error bars over members; the measured <v> and <E> of each
 species against theory and against the seed's values."""
 
-import numpy as np
-import xarray as xr
-
-import plotting as P
-from engine import analysis as A
+from logs import logged
 
 snakemake = globals()["snakemake"]
 
-#: the seed's measured values (§3.3)
-PAPER = {"light": {"v": 1.404, "E": 1.275}, "heavy": {"v": 0.697, "E": 1.225}}
+with logged(snakemake):
+    import numpy as np
+    import xarray as xr
 
-with P.logged(snakemake):
+    import plotting as P
+    from engine import theory as A
+
+    #: the seed's measured values (§3.3)
+    PAPER = {"light": {"v": 1.404, "E": 1.275}, "heavy": {"v": 0.697, "E": 1.225}}
+
     P.setup()
     import matplotlib.pyplot as plt
 

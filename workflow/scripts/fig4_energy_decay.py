@@ -4,37 +4,36 @@ the standard error over members.  Theory: at ξ = 1 equipartition, <E> = kT for 
 at ξ < 1 Haff's law of homogeneous cooling, <E>(t) = E0 / (1 + t/t0)^2 (pair and wall
 dissipation both scale as T^(3/2)), with t0 fitted."""
 
-import numpy as np
-import xarray as xr
-
-import plotting as P
+from logs import logged
 
 snakemake = globals()["snakemake"]
 
+with logged(snakemake):
+    import numpy as np
+    import xarray as xr
 
-def haff_fit(t, e):
-    """t0 of E(t) = E(0) / (1 + t/t0)^2 by least squares in log E (scan over log t0)."""
-    ok = np.isfinite(e) & (e > 0)
-    t, e = t[ok], e[ok]
-    best, t0_best = np.inf, np.nan
-    for t0 in np.logspace(-3, 4, 1401):
-        r = np.log(e / e[0]) + 2 * np.log1p(t / t0)
-        q = float(np.sum(r * r))
-        if q < best:
-            best, t0_best = q, t0
-    return t0_best
+    import plotting as P
 
+    def haff_fit(t, e):
+        """t0 of E(t) = E(0) / (1 + t/t0)^2 by least squares in log E (scan over log t0)."""
+        ok = np.isfinite(e) & (e > 0)
+        t, e = t[ok], e[ok]
+        best, t0_best = np.inf, np.nan
+        for t0 in np.logspace(-3, 4, 1401):
+            r = np.log(e / e[0]) + 2 * np.log1p(t / t0)
+            q = float(np.sum(r * r))
+            if q < best:
+                best, t0_best = q, t0
+        return t0_best
 
-def band(ax, x, y, color, label, ls="-"):
-    """Mean over members (axis 0) with a ± standard error band; x may vary by member."""
-    m = np.nanmean(y, axis=0)
-    s = P.sem(y) if y.shape[0] > 1 else np.zeros_like(m)
-    xm = np.nanmean(x, axis=0) if np.ndim(x) == 2 else x
-    ax.plot(xm, m, ls, color=color, label=label)
-    ax.fill_between(xm, m - s, m + s, color=color, alpha=0.25, lw=0)
+    def band(ax, x, y, color, label, ls="-"):
+        """Mean over members (axis 0) with a ± standard error band; x may vary by member."""
+        m = np.nanmean(y, axis=0)
+        s = P.sem(y) if y.shape[0] > 1 else np.zeros_like(m)
+        xm = np.nanmean(x, axis=0) if np.ndim(x) == 2 else x
+        ax.plot(xm, m, ls, color=color, label=label)
+        ax.fill_between(xm, m - s, m + s, color=color, alpha=0.25, lw=0)
 
-
-with P.logged(snakemake):
     P.setup()
     import matplotlib.pyplot as plt
 

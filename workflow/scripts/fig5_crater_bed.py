@@ -3,15 +3,17 @@
 (the seed's "affected" disks, whose fraction is the crater size) coloured by how far they
 moved."""
 
-import numpy as np
-import xarray as xr
-
-import plotting as P
-from engine import analysis as A
+from logs import logged
 
 snakemake = globals()["snakemake"]
 
-with P.logged(snakemake):
+with logged(snakemake):
+    import numpy as np
+    import xarray as xr
+
+    import plotting as P
+    from engine import theory as A
+
     P.setup()
     import matplotlib.pyplot as plt
     from matplotlib import colors as mcolors

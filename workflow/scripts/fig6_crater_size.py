@@ -3,20 +3,22 @@ projectile's mass M/m, radius R/r and the restitution ξ, each swept around the 
 (M = 25 m, R = 5 r, ξ = 0.5); mean over members with the standard error as error bars, the
 members themselves as faint dots."""
 
-import numpy as np
-import xarray as xr
-
-import plotting as P
+from logs import logged
 
 snakemake = globals()["snakemake"]
 
-LABELS = {"mass_ratio": "projectile mass M / m", "radius_ratio": "projectile radius R / r",
-          "xi": "restitution coefficient ξ"}
-SYMBOLS = {"mass_ratio": "M/m", "radius_ratio": "R/r", "xi": "ξ"}
-TITLES = {"mass_ratio": "scan across the mass", "radius_ratio": "scan across the radius",
-          "xi": "scan across the restitution"}
+with logged(snakemake):
+    import numpy as np
+    import xarray as xr
 
-with P.logged(snakemake):
+    import plotting as P
+
+    LABELS = {"mass_ratio": "projectile mass M / m", "radius_ratio": "projectile radius R / r",
+              "xi": "restitution coefficient ξ"}
+    SYMBOLS = {"mass_ratio": "M/m", "radius_ratio": "R/r", "xi": "ξ"}
+    TITLES = {"mass_ratio": "scan across the mass", "radius_ratio": "scan across the radius",
+              "xi": "scan across the restitution"}
+
     P.setup()
     import matplotlib.pyplot as plt
 

@@ -1,11 +1,12 @@
 """Merge scene files (snakemake.input) along snakemake.params.dims into snakemake.output[0]."""
 
-import sys
+from logs import logged
 
-from engine.merge import write_merged
+snakemake = globals()["snakemake"]
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821
-    sys.stdout = sys.stderr = log
-    ds = write_merged(snakemake.input, snakemake.output[0], dims=snakemake.params.dims)  # noqa: F821
-    print(f"merged {len(snakemake.input)} files along {snakemake.params.dims}: "  # noqa: F821
+with logged(snakemake):
+    from engine.scenes.merge import write_merged
+
+    ds = write_merged(snakemake.input, snakemake.output[0], dims=snakemake.params.dims)
+    print(f"merged {len(snakemake.input)} files along {snakemake.params.dims}: "
           + ", ".join(f"{d}={n}" for d, n in ds.sizes.items()))

@@ -3,9 +3,6 @@ every figure rule, so a change here redraws the figures)."""
 
 from __future__ import annotations
 
-import contextlib
-import sys
-
 import matplotlib
 
 matplotlib.use("Agg")
@@ -37,18 +34,6 @@ STYLE = {
 }
 COLORS = {"light": "tab:blue", "heavy": "tab:red", "all": "0.2", "theory": "k",
           "paper": "tab:orange"}
-
-
-@contextlib.contextmanager
-def logged(snakemake):
-    """Send the script's output and warnings to the rule's log file."""
-    with open(snakemake.log[0], "w") as log:
-        old = sys.stdout, sys.stderr
-        sys.stdout = sys.stderr = log
-        try:
-            yield log
-        finally:
-            sys.stdout, sys.stderr = old
 
 
 def setup():

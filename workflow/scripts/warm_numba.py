@@ -9,31 +9,32 @@ boundary, elastic and inelastic collisions with the TC model.
 """
 
 import os
-import sys
 import time
 
+from logs import logged
+
+snakemake = globals()["snakemake"]
 t0 = time.perf_counter()
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")  # noqa: F821
 
-import numpy as np  # noqa: E402
+with logged(snakemake):
+    import engine
+    from engine import make_state, run
+    from engine.packing import make_packing
 
-import engine  # noqa: E402
-from engine import configs, make_state, run  # noqa: E402
+    # a bed (RSA kernels), then a gas in it with walls, the grid, xi < 1 and the TC model
+    st, _ = make_packing(60, 0.3, None, "rsa", 0, velocities="speed", v0=1.0)
+    run(st, until_mean_collisions=2)
+    run(st, xi=0.5, tc=1e-4, until_mean_collisions=2)
+    # two-body scattering with no walls (open boundary)
+    pair = make_state([0.0, -0.5], [0.0, 0.05], [0.0, 1.0], [0.0, 0.0], [0.1, 0.001], [1e6, 1.0],
+                      boundary="open")
+    run(pair, until_time=2.0)
 
-# a bed (RSA kernels), then a gas in it with walls, the grid, xi < 1 and the TC model
-st, _ = configs.make_packing(60, 0.3, None, "rsa", 0, velocities="speed", v0=1.0)
-run(st, until_mean_collisions=2)
-run(st, xi=0.5, tc=1e-4, until_mean_collisions=2)
-# two-body scattering with no walls (open boundary)
-pair = make_state([0.0, -0.5], [0.0, 0.05], [0.0, 1.0], [0.0, 0.0], [0.1, 0.001], [1e6, 1.0],
-                  boundary="open")
-run(pair, until_time=2.0)
-
-seconds = time.perf_counter() - t0
-out = snakemake.output[0]  # noqa: F821
-with open(out, "w") as fh:
-    fh.write(f"engine_version {engine.__version__}\n"
-             f"engine_source_hash {engine.source_hash()}\n"
-             f"numba_cache_dir {os.environ.get('NUMBA_CACHE_DIR', '')}\n"
-             f"seconds {seconds:.1f}\n")
-print(f"numba kernels ready in {seconds:.1f} s (cache {os.environ.get('NUMBA_CACHE_DIR')})")
+    seconds = time.perf_counter() - t0
+    out = snakemake.output[0]
+    with open(out, "w") as fh:
+        fh.write(f"engine_version {engine.__version__}\n"
+                 f"engine_source_hash {engine.source_hash()}\n"
+                 f"numba_cache_dir {os.environ.get('NUMBA_CACHE_DIR', '')}\n"
+                 f"seconds {seconds:.1f}\n")
+    print(f"numba kernels ready in {seconds:.1f} s (cache {os.environ.get('NUMBA_CACHE_DIR')})")
