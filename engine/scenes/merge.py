@@ -88,18 +88,6 @@ def _split_attrs(dss, dims):
     return common, varying
 
 
-def _fill_for(dtype, full):
-    """(dtype, fill value) of a merged variable: kept as is on a full grid, else one that
-    holds NaN (or '' for strings)."""
-    if full:
-        return dtype, None
-    if dtype.kind in "OUS":
-        return np.dtype(object), ""
-    if dtype.kind in "biu":
-        return np.dtype(np.float64), np.nan
-    return dtype, np.nan
-
-
 def merge_sweep(paths, dims):
     """Merge scene files along the parameters ``dims`` (attribute names, e.g.
     ``["mass_ratio", "radius_ratio", "xi", "member"]``); see the module doc for the rules.
@@ -165,45 +153,56 @@ def merge_sweep(paths, dims):
                 )
 
     common, varying = _split_attrs(dss, dims)
-    out = {}
-    for name, v in first.data_vars.items():
-        dtype, fill = _fill_for(v.dtype, full)
-        arr = (
-            np.empty(shape + v.shape, dtype=dtype)
-            if fill is None
-            else np.full(shape + v.shape, fill, dtype=dtype)
-        )
-        for ds, idx in zip(dss, index):
-            arr[idx] = ds[name].values
-        attrs = dict(v.attrs)
-        if fill is not None and v.dtype.kind in "biu":
-            # the flags no longer describe a float array with NaN holes exactly; keep meaning
-            attrs.pop("flag_values", None)
-        out[name] = (tuple(dims) + v.dims, arr, attrs)
+    for name in varying:
+        if name in first.data_vars or name in first.coords:
+            raise InputError(f"merge: attribute {name!r} clashes with a variable of that name")
+    pieces = []
+    for ds, row in zip(dss, _attr_rows(dss, varying, full)):
+        piece = ds.assign(row)
+        piece.attrs = {}
+        pieces.append(piece.expand_dims({d: [ds.attrs[d]] for d in dims}))
+    if full:
+        ds = xr.combine_by_coords(pieces, combine_attrs="drop")
+    else:  # a ragged grid is no hypercube: an outer merge fills the missing points with NaN
+        ds = xr.merge(pieces, join="outer", compat="no_conflicts", combine_attrs="drop")
+    for name in list(ds.data_vars):
+        if ds[name].dtype.kind == "O":  # missing text is '' (NaN is no string)
+            ds[name] = ds[name].where(ds[name].notnull(), "")
+        if name in first.data_vars:
+            ds[name].attrs = dict(first[name].attrs)
+            if not full and first[name].dtype.kind in "biu":
+                # float64 holds every count; the flags no longer describe an array with NaN
+                # holes exactly
+                ds[name] = ds[name].astype(np.float64)
+                ds[name].attrs.pop("flag_values", None)
+        else:
+            ds[name].attrs = {"long_name": f"{name} of each merged file (attribute)"}
+    ds = ds.transpose(*dims, ...)[list(first.data_vars) + varying]
+    for d in dims:
+        ds[d].attrs = {"long_name": f"scene parameter {d}", "units": "1"}
+    ds.attrs = dict(common, merged_files=len(dss), merge_dims=",".join(dims))
+    return ds
+
+
+def _attr_rows(dss, varying, full):
+    """The project's own step: per file, its differing attributes as scalar variables (text
+    where any file has text or a list, int64 where every file has an integer on a full grid,
+    else float with NaN where a file lacks it)."""
+    rows = [{} for _ in dss]
     for k in varying:
         vals = [ds.attrs.get(k, None) for ds in dss]
         if any(np.ndim(x) != 0 for x in vals if x is not None):
             vals = [None if x is None else str(np.asarray(x).tolist()) for x in vals]
         kinds = {type(x) for x in vals if x is not None}
-        is_text = any(issubclass(t, str) for t in kinds)
-        if is_text:
-            arr = np.full(shape, "", dtype=object)
+        if any(issubclass(t, str) for t in kinds):
+            cast = [np.array("" if x is None else str(x), dtype=object) for x in vals]
         elif all(issubclass(t, (int, np.integer)) for t in kinds) and full and None not in vals:
-            arr = np.zeros(shape, dtype=np.int64)
+            cast = [np.int64(x) for x in vals]
         else:
-            arr = np.full(shape, np.nan)
-        for x, idx in zip(vals, index):
-            if x is not None:
-                arr[idx] = str(x) if is_text else x
-        if k in out:
-            raise InputError(f"merge: attribute {k!r} clashes with a variable of that name")
-        out[k] = (tuple(dims), arr, {"long_name": f"{k} of each merged file (attribute)"})
-    crd = {name: (c.dims, c.values, dict(c.attrs)) for name, c in first.coords.items()}
-    for d in dims:
-        crd[d] = (d, coords[d], {"long_name": f"scene parameter {d}", "units": "1"})
-    ds = xr.Dataset(out, coords=crd)
-    ds.attrs = dict(common, merged_files=len(dss), merge_dims=",".join(dims))
-    return ds
+            cast = [np.float64(np.nan if x is None else x) for x in vals]
+        for row, x in zip(rows, cast):
+            row[k] = ((), x)
+    return rows
 
 
 def merge_members(paths):
