@@ -9,8 +9,6 @@ workflow/scripts/.  Everything is written under the config's ``outdir`` (default
 the cached packings under results/packings/.
 """
 
-from pathlib import Path
-
 from snakemake.utils import min_version
 
 min_version("8.0")
@@ -23,21 +21,14 @@ configfile: "config/config.yaml"
 # would refuse, by the engine's own checks; a bad value stops here with one line and exit
 # status 2) and defines the helpers and constants.  Then this project's rule files in
 # pipeline order, then any other rule file (packings.smk, reports.smk, ...) by name.
-_OWN_RULES = ["common", "engine", "scattering", "gases", "crater", "figures"]
-
-
 include: "workflow/rules/common.smk"
 include: "workflow/rules/engine.smk"
+include: "workflow/rules/packings.smk"
 include: "workflow/rules/scattering.smk"
 include: "workflow/rules/gases.smk"
 include: "workflow/rules/crater.smk"
 include: "workflow/rules/figures.smk"
-
-
-for _smk in sorted(Path(workflow.basedir, "workflow", "rules").glob("*.smk")):
-    if _smk.stem not in _OWN_RULES:
-
-        include: str(_smk)
+include: "workflow/rules/reports.smk"
 
 
 # merges and figures are short: on a cluster they run in the main Snakemake process

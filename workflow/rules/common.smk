@@ -140,37 +140,54 @@ PLOTTING = str(SCRIPTS / "plotting.py")
 
 
 
-def engine_sources(roots=("__main__", "cli", "scenes", "configs", "merge")):
+def engine_sources(
+    roots=("engine.__main__", "engine.cli", "engine.scenes", "engine.packing"),
+    exclude=("engine.reports", "engine.cli.worktime", "engine.cli.stability"),
+):
     """The engine modules a job of this pipeline can run: the package's __init__, the
-    ``roots`` (the command line, the scenes, the packings, the merges) and every engine modname
-    they import, anywhere in their code (imports inside functions too), transitively.
+    ``roots`` (the command line, the scenes and their merges, the packings) and every engine
+    module they import, anywhere in their code (imports inside functions too), transitively,
+    through the subpackages, leaving out ``exclude`` (the report subcommands, which the
+    command line registers but only the report jobs run).
 
-    Files of the installed package, wherever it lives.  Modules that no job imports (reports'
-    helpers, say) are left out, so editing them reruns nothing here.
+    Files of the installed package, wherever it lives.  Modules that no job imports are left
+    out, so editing them reruns nothing here.
     """
     pkg = Path(engine.__file__).parent
-    todo, seen = ["__init__", *roots], set()
+
+    def file_of(mod):
+        """engine.a.b -> engine/a/b.py or engine/a/b/__init__.py, None if neither exists."""
+        base = pkg.joinpath(*mod.split(".")[1:])
+        for p in (base.with_suffix(".py"), base / "__init__.py"):
+            if p.exists():
+                return p
+        return None
+
+    def excluded(mod):
+        return any(mod == e or mod.startswith(f"{e}.") for e in exclude)
+
+    todo, seen = ["engine", *roots], {}
     while todo:
-        name = todo.pop()
-        if name in seen or not (pkg / f"{name}.py").exists():
-            continue  # already seen, or a name imported from __init__ rather than a module
-        seen.add(name)
-        for node in ast.walk(ast.parse((pkg / f"{name}.py").read_text())):
+        mod = todo.pop()
+        p = file_of(mod) if mod != "engine" else pkg / "__init__.py"
+        if mod in seen or p is None or excluded(mod):
+            continue  # already seen, a name imported from a module rather than a module
+        seen[mod] = p
+        parts = mod.split(".")
+        todo += [".".join(parts[:k]) for k in range(1, len(parts))]  # its parent packages
+        here = parts if p.name == "__init__.py" else parts[:-1]  # where "from ." starts
+        for node in ast.walk(ast.parse(p.read_text())):
             if isinstance(node, ast.ImportFrom):
-                modname = node.module or ""
-                if node.level == 0 and modname.split(".")[0] == "engine":
-                    modname, level = modname.partition(".")[2], 1
-                else:
-                    level = node.level
-                if level == 1:
-                    if modname:
-                        todo.append(modname.split(".")[0])
-                    else:
-                        todo.extend(a.name for a in node.names)
+                base = node.module.split(".") if node.level == 0 and node.module else []
+                if node.level:
+                    base = here[: len(here) - node.level + 1] + (
+                        node.module.split(".") if node.module else [])
+                if base[:1] == ["engine"]:
+                    target = ".".join(base)
+                    todo += [target] + [f"{target}.{a.name}" for a in node.names]
             elif isinstance(node, ast.Import):
-                todo.extend(a.name.split(".")[1] for a in node.names
-                            if a.name.startswith("engine."))
-    return sorted(str(pkg / f"{n}.py") for n in seen)
+                todo += [a.name for a in node.names if a.name.split(".")[0] == "engine"]
+    return sorted(str(p) for p in seen.values())
 
 
 #: Every job that runs the engine takes its modules as inputs, so an edit to the engine reruns
@@ -178,7 +195,7 @@ def engine_sources(roots=("__main__", "cli", "scenes", "configs", "merge")):
 #: modules the scenes and the merges can reach, for the simulation jobs; ENGINE_SOURCES, every
 #: module of the package, for jobs that run other parts of it (reports).
 SIMULATION_SOURCES = engine_sources()
-ENGINE_SOURCES = sorted(str(p) for p in Path(engine.__file__).parent.glob("*.py"))
+ENGINE_SOURCES = sorted(str(p) for p in Path(engine.__file__).parent.rglob("*.py"))
 NUMBA_FLAG = f"{OUT}/numba.flag"
 
 # A number in a file name: digits, a point, an exponent (as num() writes it).
@@ -335,10 +352,8 @@ def reports_enabled():
 
 
 def report_targets():
-    """What rule ``reports`` asks for, if some rule file defines it and the config enables it."""
-    if reports_enabled() and any(r.name == "reports" for r in workflow.rules):
-        return list(rules.reports.input)
-    return []
+    """What rule ``reports`` asks for, if the config enables the reports."""
+    return list(rules.reports.input) if reports_enabled() else []
 
 
 def all_targets():

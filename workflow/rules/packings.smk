@@ -1,13 +1,10 @@
 """The packing cache: ``results/packings/<name>.nc``, each made by ``python -m engine pack``.
 
-Other rules ask for a packing by its file name, built with engine.packing, for instance::
-
-    from engine import packing
-    rule crater_run:
-        input: bed=packing.crater_bed_path(1000, seed=1)
-        # = results/packings/n1000_phi0.5_region0-1-0-0.5_rsa_seed1.nc
-
-or ``packing.packing_path("results/packings", n, phi, region, method, seed, **options)``.
+Other rules ask for a packing by its file name, built with engine.packing: rule
+``crater_member`` (crater.smk) takes ``bed=crater_bed``, which common.smk makes with
+``engine.scenes.crater_bed_file`` (= ``engine.packing.crater_bed_path``), e.g.
+``results/packings/n1000_phi0.5_region0-1-0-0.5_rsa_seed1.nc``; any other packing is
+``engine.packing.packing_path("results/packings", n, phi, region, method, seed, **options)``.
 The name says everything that made the file, and engine.packing.pack_cli_args reads it back
 into the arguments of ``pack``, so this one rule makes every name those functions produce
 (a name not in canonical form is refused when the job is planned).

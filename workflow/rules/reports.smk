@@ -1,5 +1,5 @@
-"""Reports: error against run time (engine/worktime.py) and the engine's stability cases
-(engine/stability.py), under OUT/reports/.
+"""Reports: error against run time (engine/reports/worktime.py) and the engine's stability
+cases (engine/reports/stability.py), under OUT/reports/.
 
     snakemake --cores 2 reports
 
@@ -10,7 +10,7 @@ section may be left out, or given under ``reports:`` when that is a mapping)::
     worktime:
       quick: false          # the report's small sizes (CI), ~15 s instead of ~2 min
       seed: 6000            # base seed of every random choice in the report
-      sizes: {}             # overrides of engine.worktime.FULL, e.g. {gas: {members: 8}}
+      sizes: {}             # overrides of engine.reports.worktime.FULL, e.g. {gas: {members: 8}}
     stability:
       quick: false          # shrink the long stability cases
 

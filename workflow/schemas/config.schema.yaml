@@ -99,7 +99,7 @@ properties:
             properties:
               quick: {type: boolean, description: the report's small sizes}
               seed: {$ref: "#/$defs/seed"}
-              sizes: {type: object, description: overrides of engine.worktime.FULL}
+              sizes: {type: object, description: overrides of engine.reports.worktime.FULL}
           stability:
             type: object
             additionalProperties: false
