@@ -1,0 +1,193 @@
+"""Trajectories as GSD files (HOOMD-blue's format), which OVITO, HOOMD and freud read.
+
+    hardisks run --init IN.nc --out OUT.nc --until-time 10 --trajectory T.gsd --every 0.1
+
+    from engine.trajectory import GSDWriter
+    with GSDWriter("T.gsd") as w:                 # written atomically (engine.io.atomic_path)
+        res = run(st, until_time=10, sample_times=w.times(st.time, 0.1, 10),
+                  on_sample=w.on_sample)
+        w.append(res.state, events=res.events)    # the final state
+
+A frame is an exact state of the run at its time (the engine's sampled states, never an
+interpolation), stored in double precision:
+
+* ``configuration.box`` = [W, H, 1, 0, 0, 0], ``configuration.dimensions`` = 2,
+  ``configuration.step`` = the events processed up to the frame (a GSD step must be a whole
+  number that does not decrease; the simulated time is in the log);
+* ``particles.position`` = (x − W/2, y − H/2, 0): HOOMD boxes are centred on the origin, so
+  the engine's box [0, W] × [0, H] is shifted by −(W/2, H/2) (``log/hardisks/origin`` holds
+  the shift; add it back to get the engine's coordinates, to within one rounding);
+* ``particles.velocity`` = (vx, vy, 0), ``particles.diameter`` = 2 × radius,
+  ``particles.mass``; ``particles.types`` one name per species (``S0``, ``S1``, ...; ``A``
+  without species, or names given by the writer) and ``particles.typeid`` the species;
+* ``log/hardisks/time`` (the simulated time), ``log/hardisks/origin``,
+  ``log/hardisks/boundary`` (0 walls, 1 periodic, 2 open: GSD itself has no notion of walls,
+  readers treat the box as periodic), ``log/hardisks/pp_collisions`` and
+  ``log/hardisks/events`` when known.
+
+The ``gsd`` package is maintained by HOOMD-blue's authors (``gsd.hoomd.open`` reads the file
+back frame by frame).
+"""
+
+from __future__ import annotations
+
+import contextlib
+from pathlib import Path
+
+import numpy as np
+
+from .io import atomic_path
+
+BOUNDARY_CODES = {"walls": 0, "periodic": 1, "open": 2}
+
+#: the largest number of sample times :meth:`GSDWriter.times` hands to a run with no end time
+MAX_FRAMES = 100_000
+
+
+def frame(state, *, step=0, types=None, typeid=None, pp_collisions=None, events=None):
+    """A :class:`gsd.hoomd.Frame` of ``state`` (see the module doc)."""
+    import gsd.hoomd
+
+    n = state.n
+    W, H = float(state.box_width), float(state.box_height)
+    f = gsd.hoomd.Frame()
+    f.configuration.step = int(step)
+    f.configuration.dimensions = 2
+    f.configuration.box = np.array([W, H, 1.0, 0.0, 0.0, 0.0])
+    f.particles.N = n
+    pos = np.zeros((n, 3))
+    pos[:, 0] = state.x - 0.5 * W
+    pos[:, 1] = state.y - 0.5 * H
+    vel = np.zeros((n, 3))
+    vel[:, 0] = state.vx
+    vel[:, 1] = state.vy
+    f.particles.position = pos
+    f.particles.velocity = vel
+    f.particles.diameter = 2.0 * np.asarray(state.radius, np.float64)
+    f.particles.mass = np.asarray(state.mass, np.float64)
+    if typeid is None:
+        typeid = np.zeros(n, np.uint32) if state.species is None else state.species
+    typeid = np.asarray(typeid, np.int64)
+    if types is None:
+        types = ["A"] if state.species is None else \
+            [f"S{k}" for k in range(int(typeid.max()) + 1)]
+    if typeid.min() < 0 or typeid.max() >= len(types):
+        raise ValueError(f"type ids {typeid.min()}..{typeid.max()} do not fit the types {types}")
+    f.particles.types = list(types)
+    f.particles.typeid = typeid.astype(np.uint32)
+    f.log["hardisks/time"] = np.array([float(state.time)])
+    f.log["hardisks/origin"] = np.array([0.5 * W, 0.5 * H])
+    f.log["hardisks/boundary"] = np.array([BOUNDARY_CODES[state.boundary]], np.int8)
+    if pp_collisions is not None:
+        f.log["hardisks/pp_collisions"] = np.array([int(pp_collisions)], np.int64)
+    if events is not None:
+        f.log["hardisks/events"] = np.array([int(events)], np.int64)
+    return f
+
+
+class GSDWriter:
+    """Append frames to a GSD file written atomically: the file appears under its name only
+    when the ``with`` block ends without error (a ``.partial`` file until then).
+
+    ``types``/``typeid``: names of the particle types and each disk's type (default: the
+    species, see :func:`frame`).  :meth:`on_sample` has the signature of
+    :func:`engine.run`'s ``on_sample``; :meth:`append` takes a state (and its counters).
+    A state at the time of the last frame is not written twice.
+    """
+
+    def __init__(self, path, types=None, typeid=None):
+        self.path = Path(path)
+        self.types = types
+        self.typeid = typeid
+        self.frames = 0
+        self.last_time = None
+        self._stack = None
+        self._traj = None
+
+    def __enter__(self):
+        import gsd.hoomd
+
+        with contextlib.ExitStack() as stack:
+            tmp = stack.enter_context(atomic_path(self.path))
+            self._traj = stack.enter_context(gsd.hoomd.open(str(tmp), mode="w",
+                                                            precision="double"))
+            self._stack = stack.pop_all()
+        return self
+
+    def __exit__(self, *exc):
+        self._traj = None
+        return self._stack.__exit__(*exc)
+
+    def append(self, state, *, events=None, pp_collisions=None) -> None:
+        if self._traj is None:
+            raise RuntimeError("GSDWriter.append outside its with block")
+        if self.last_time is not None and float(state.time) == self.last_time:
+            return
+        step = events if events is not None else self.frames
+        self._traj.append(frame(state, step=step, types=self.types, typeid=self.typeid,
+                                pp_collisions=pp_collisions, events=events))
+        self.frames += 1
+        self.last_time = float(state.time)
+
+    def on_sample(self, t, state, counters) -> None:
+        self.append(state, events=counters["events"], pp_collisions=counters["pp_collisions"])
+
+    @staticmethod
+    def times(t0, every, t_end=None) -> np.ndarray:
+        """Sample times t0, t0 + every, ... up to ``t_end`` (included when on the grid), or
+        :data:`MAX_FRAMES` of them when the run has no end time."""
+        return frame_times(t0, every, t_end)
+
+
+def frame_times(t0, every, t_end=None, max_frames=MAX_FRAMES) -> np.ndarray:
+    """t0 + k × every for k = 0, 1, ... while ≤ ``t_end`` (at most ``max_frames`` times)."""
+    every = float(every)
+    if not (np.isfinite(every) and every > 0):
+        raise ValueError(f"the frame interval must be a positive number, got {every}")
+    k = np.arange(max_frames, dtype=np.float64)
+    t = float(t0) + k * every
+    if t_end is not None:
+        t = t[t <= float(t_end)]
+    return t
+
+
+def read_frames(path):
+    """The frames of a GSD file, as a list of :class:`gsd.hoomd.Frame`."""
+    import gsd.hoomd
+
+    with gsd.hoomd.open(str(path), mode="r") as traj:
+        return [traj[i] for i in range(len(traj))]
+
+
+def write_dataset_frames(ds, path) -> int:
+    """Write the frames of a scene Dataset (``frame_x``, ``frame_y``, ``frame_vx``,
+    ``frame_vy`` over (frame, particle), ``frame_time``; ``radius``, and ``mass`` or the
+    projectile flag) as a GSD file; return the number of frames.  For the crater scene: the
+    bed disks are type ``bed``, the projectile type ``projectile``."""
+    from .state import State
+
+    need = ("frame_x", "frame_y", "frame_vx", "frame_vy", "frame_time", "radius")
+    missing = [k for k in need if k not in ds.variables]
+    if missing:
+        from .errors import InputError
+        raise InputError("the scene file holds no frames with velocities (missing "
+                         + ", ".join(missing) + "): run the scene with frames")
+    radius = np.asarray(ds["radius"].values, np.float64)
+    n = radius.size
+    mass = np.asarray(ds["mass"].values, np.float64) if "mass" in ds else np.ones(n)
+    types, typeid = None, None
+    if "is_projectile" in ds:
+        types, typeid = ["bed", "projectile"], np.asarray(ds["is_projectile"].values, np.int64)
+    W = float(ds.attrs.get("box_width", 1.0))
+    H = float(ds.attrs.get("box_height", 1.0))
+    boundary = str(ds.attrs.get("boundary", "walls"))
+    ev = ds["frame_events"].values if "frame_events" in ds else None
+    with GSDWriter(path, types=types, typeid=typeid) as w:
+        for i, t in enumerate(np.asarray(ds["frame_time"].values, np.float64)):
+            st = State(np.asarray(ds.frame_x.values[i], np.float64),
+                       np.asarray(ds.frame_y.values[i], np.float64),
+                       np.asarray(ds.frame_vx.values[i], np.float64),
+                       np.asarray(ds.frame_vy.values[i], np.float64), radius, mass, None, W, H,
+                       float(t), boundary)
+            w.append(st, events=None if ev is None else int(ev[i]))
+        return w.frames
