@@ -268,6 +268,16 @@ def setup(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, keys):
     heap_build(keys, hk, hd, hpos)
 
 
+@njit(cache=True, _nrt=False)
+def relink(ipar, head, K, LNK):
+    """Rebuild the cell lists from K[:, CELL] (after a renumbering), each in index order."""
+    head[:] = -1
+    if ipar[Q_GRID]:
+        for i in range(K.shape[0] - 1, -1, -1):
+            if not K[i, LARGE]:
+                list_insert(head, LNK, K[i, CELL], i)
+
+
 @njit(cache=True, inline="always")
 def _burst(k, t, gap, nburst, D, K):
     """Count an inelastic collision of disk k at t; True when it signals collapse."""

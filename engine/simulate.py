@@ -25,6 +25,12 @@ from .tolerances import COLLAPSE_COUNT, COLLAPSE_GAP
 #: events per call of the jitted loop: between calls Python reports progress and moves the
 #: time origin
 CHUNK = 2_000_000
+#: Memory locality: from this many disks on, the loop's arrays are renumbered in Z order of
+#: the cells (at the start, and at a chunk boundary once RESORT_EVENTS_PER_DISK × N events
+#: have passed since the last), so that a disk's neighbours sit next to it in memory.  The
+#: order stays inside the loop: inputs, samples and outputs keep the user's order.
+RESORT_MIN_N = 1 << 14
+RESORT_EVENTS_PER_DISK = 2.0
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -155,6 +161,42 @@ class _Loop:
     ctr: np.ndarray
     fst: np.ndarray
     cells: tuple
+    ids: np.ndarray  # ids[k]: the user's index of the loop's disk k
+    resort: bool  # renumber the disks now and then (RESORT_MIN_N)
+
+
+def _zorder(cx, cy):
+    """Morton (Z-order) key of integer cell coordinates below 2^16."""
+    def spread(v):
+        v = v.astype(np.uint64) & 0xFFFF
+        v = (v | (v << 8)) & 0x00FF00FF
+        v = (v | (v << 4)) & 0x0F0F0F0F
+        v = (v | (v << 2)) & 0x33333333
+        return (v | (v << 1)) & 0x55555555
+    return spread(cx) | (spread(cy) << np.uint64(1))
+
+
+def _renumber(loop):
+    """Renumber the loop's disks in Z order of their cells (every array, the heap's disks
+    and the cell lists); the heap's shape and every stored number stay as they were."""
+    par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst = loop.arrays
+    nx = int(ipar[L.Q_NX])
+    c = K[:, L.CELL]
+    perm = np.argsort(_zorder(c % nx, c // nx), kind="stable").astype(np.int32)
+    inv = np.empty_like(perm)
+    inv[perm] = np.arange(perm.size, dtype=np.int32)
+    D[:] = D[perm]
+    EV[:] = EV[perm]
+    K[:] = K[perm]
+    for col in (L.PJ, L.LASTP):
+        v = K[:, col]
+        m = v >= 0
+        v[m] = inv[v[m]]
+    hd[:] = inv[hd]
+    hpos[:] = hpos[perm]
+    large[:] = np.sort(inv[large])
+    loop.ids[:] = loop.ids[perm]
+    L.relink(ipar, head, K, LNK)
 
 
 def _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0) -> _Loop:
@@ -162,15 +204,23 @@ def _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0) -> _Loop:
     grid, nx, ny, large_mask = plan_grid(state.radius, state.box_width, state.box_height,
                                          state.boundary, cell_factor, use_grid)
     W, H = state.box_width, state.box_height
+    resort = bool(grid) and state.n >= RESORT_MIN_N
+    if resort:  # the first renumbering: Z order of the cells at the start
+        cx = np.clip(np.floor(state.x / (W / nx)), 0, nx - 1).astype(np.int64)
+        cy = np.clip(np.floor(state.y / (H / ny)), 0, ny - 1).astype(np.int64)
+        ids = np.argsort(_zorder(cx, cy), kind="stable").astype(np.int64)
+    else:
+        ids = np.arange(state.n, dtype=np.int64)
     D, EV, K, LNK, head = L.allocate(state.n, nx * ny)
-    D[:, L.X] = state.x
-    D[:, L.Y] = state.y
-    D[:, L.VX] = state.vx
-    D[:, L.VY] = state.vy
-    D[:, L.R] = state.radius
-    D[:, L.M] = state.mass
+    D[:, L.X] = state.x[ids]
+    D[:, L.Y] = state.y[ids]
+    D[:, L.VX] = state.vx[ids]
+    D[:, L.VY] = state.vy[ids]
+    D[:, L.R] = state.radius[ids]
+    D[:, L.M] = state.mass[ids]
     D[:, L.TLAST] = -np.inf
-    K[:, L.LARGE] = large_mask
+    K[:, L.LARGE] = large_mask[ids]
+    large_mask = large_mask[ids]
     vmax = float(np.sqrt((state.vx**2 + state.vy**2).max()))
     t_scale = min(W, H) / vmax if vmax > 0 else 1.0
     par, ipar = L.pack_params(
@@ -184,7 +234,8 @@ def _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0) -> _Loop:
     ctr = np.zeros(5, np.int64)
     fst = np.array([0.0, energy0, 0.0])  # L.F_TIME, L.F_ENERGY, L.F_VIRIAL
     arrays = (par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst)
-    return _Loop(arrays, D, K, ctr, fst, (nx, ny, int(large.size)) if grid else (0, 0, 0))
+    return _Loop(arrays, D, K, ctr, fst, (nx, ny, int(large.size)) if grid else (0, 0, 0),
+                 ids, resort)
 
 
 def _compiled() -> bool:
@@ -234,9 +285,12 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
     reason, elapsed = _drive(state, loop, stops, on_sample, show, energy0)
     wall_seconds = _time.perf_counter() - tw
     # a run that stopped at until_time is exactly there; otherwise t0 plus the time elapsed
-    final = _snapshot(state, D, float(until_time) if reason == "time" else state.time + elapsed)
+    final = _snapshot(state, loop, float(until_time) if reason == "time"
+                      else state.time + elapsed)
+    collisions = np.empty(state.n, np.int64)
+    collisions[loop.ids] = K[:, L.COLL]
     return RunResult(
-        state=final, collisions=K[:, L.COLL].astype(np.int64), events=int(ctr[L.C_EVENTS]),
+        state=final, collisions=collisions, events=int(ctr[L.C_EVENTS]),
         pp_collisions=int(ctr[L.C_PAIRS]), wall_collisions=int(ctr[L.C_WALLS]),
         cell_crossings=int(ctr[L.C_CROSS]), stale_events=int(ctr[L.C_STALE]),
         energy_initial=energy0, energy_final=final.kinetic_energy(),
@@ -258,6 +312,7 @@ def _drive(state, loop, stops, on_sample, show, energy0):
     k_sample = 0
     rel_samples = stops.rel_samples
     last_report = _time.perf_counter()
+    last_sort = 0
 
     def counters():
         return dict(events=int(ctr[L.C_EVENTS]), pp_collisions=int(ctr[L.C_PAIRS]),
@@ -289,7 +344,7 @@ def _drive(state, loop, stops, on_sample, show, energy0):
                 while k_sample < rel_samples.size and rel_samples[k_sample] <= t_stop:
                     if on_sample is not None:
                         ts = float(stops.samples[k_sample])
-                        on_sample(ts, _snapshot(state, D, ts), counters())
+                        on_sample(ts, _snapshot(state, loop, ts), counters())
                     k_sample += 1
             if t_stop >= stops.t_end:
                 reason = "time"
@@ -297,6 +352,10 @@ def _drive(state, loop, stops, on_sample, show, energy0):
         # the loop stopped at an event: move the origin there to keep clocks small
         rebase(fst[L.F_TIME])
         fst[L.F_TIME] = 0.0
+        if (code == L.R_CHUNK and loop.resort
+                and ctr[L.C_EVENTS] - last_sort >= RESORT_EVENTS_PER_DISK * n):
+            _renumber(loop)
+            last_sort = ctr[L.C_EVENTS]
         if code == L.R_CHUNK:
             if ctr[L.C_EVENTS] >= stops.ev_budget:
                 reason = "max_events"
@@ -317,16 +376,22 @@ def _drive(state, loop, stops, on_sample, show, energy0):
     return reason, elapsed
 
 
-def _snapshot(state, D, t_abs) -> State:
-    """A State at absolute time t_abs (clocks synchronised), positions wrapped if periodic."""
-    xs, ys = D[:, L.X].copy(), D[:, L.Y].copy()
+def _snapshot(state, loop, t_abs) -> State:
+    """A State at absolute time t_abs (clocks synchronised), positions wrapped if periodic,
+    in the user's order."""
+    D, ids = loop.D, loop.ids
+    xs, ys, vxs, vys = (np.empty(state.n) for _ in range(4))
+    xs[ids] = D[:, L.X]
+    ys[ids] = D[:, L.Y]
+    vxs[ids] = D[:, L.VX]
+    vys[ids] = D[:, L.VY]
     if state.periodic:
         W, H = state.box_width, state.box_height
         xs = np.mod(xs, W)
         ys = np.mod(ys, H)
         xs[xs >= W] -= W
         ys[ys >= H] -= H
-    return dataclasses.replace(state, x=xs, y=ys, vx=D[:, L.VX].copy(), vy=D[:, L.VY].copy(),
+    return dataclasses.replace(state, x=xs, y=ys, vx=vxs, vy=vys,
                                radius=state.radius.copy(), mass=state.mass.copy(),
                                time=float(t_abs))
 
