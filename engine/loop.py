@@ -9,12 +9,13 @@ State (a few arrays; one row per disk, so that a pair check reads one cache line
     the pending events of disk i: PT its best pair, WT its wall hit, CT its cell crossing.
     Its key in the heap is the earliest of the three.  Keeping the best pair apart from the
     crossing lets a crossing scan only the cells that come into view.
-``K`` int32 (N, 10)
+``K`` int32 (N, 12)
     CNT velocity changes so far (an event with j is stale once CNT[j] has moved on), PJ the
     partner of PT and PC = CNT[PJ] when it was predicted, WK the wall (0..3), CD the crossing
     direction (0..3: −x, +x, −y, +y), CELL, LASTP the partner of the last pair collision (−1
     after a wall hit), BURST consecutive inelastic collisions within ``collapse_gap``, COLL
-    pair collisions (reported), LARGE 1 for disks kept out of the cell lists.
+    pair collisions (reported), LARGE 1 for disks kept out of the cell lists, CX and CY the
+    cell's column and row (CELL = CX + nx·CY; kept apart so that no event divides by nx).
 ``LNK`` int32 (N, 2)
     NXT, PRV: doubly linked cell lists, with ``head`` per cell.
 
@@ -48,7 +49,7 @@ from .predict import INF, cross_time_1d, pair_time, wall_time_1d
 
 X, Y, VX, VY, TREF, R, M, TLAST = range(8)
 PT, WT, CT = range(3)
-CNT, PJ, PC, WK, CD, CELL, LASTP, BURST, COLL, LARGE = range(10)
+CNT, PJ, PC, WK, CD, CELL, LASTP, BURST, COLL, LARGE, CX, CY = range(12)
 NXT, PRV = range(2)
 
 WALLS, PERIODIC, OPEN = 0, 1, 2
@@ -100,7 +101,7 @@ def allocate(n, ncell):
     """The loop's arrays for n disks and ncell cells."""
     D = np.zeros((n, 8))
     EV = np.zeros((n, 3))
-    K = np.zeros((n, 10), np.int32)
+    K = np.zeros((n, 12), np.int32)
     LNK = np.zeros((n, 2), np.int32)
     head = np.full(ncell, -1, np.int32)
     return D, EV, K, LNK, head
@@ -182,8 +183,8 @@ def _predict(i, t, full, cdir, par, ipar, head, large, D, EV, K, LNK):
     if ipar[Q_GRID]:
         nx = ipar[Q_NX]
         ny = ipar[Q_NY]
-        cx = K[i, CELL] % nx
-        cy = K[i, CELL] // nx
+        cx = K[i, CX]
+        cy = K[i, CY]
         if full:
             best = INF
             bj = -1
@@ -261,6 +262,8 @@ def setup(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, keys):
         if ipar[Q_GRID]:
             cx, cy = cell_of(D[i, X], D[i, Y], par[P_WX], par[P_WY], nx, ipar[Q_NY])
             K[i, CELL] = cx + nx * cy
+            K[i, CX] = cx
+            K[i, CY] = cy
             if not K[i, LARGE]:
                 list_insert(head, LNK, K[i, CELL], i)
     for i in range(n):
@@ -370,8 +373,8 @@ def _cross_event(i, par, ipar, head, D, K, LNK):
     ny = ipar[Q_NY]
     cdir = K[i, CD]
     c = K[i, CELL]
-    cx = c % nx
-    cy = c // nx
+    cx = K[i, CX]
+    cy = K[i, CY]
     large_i = K[i, LARGE] != 0
     if not large_i:
         list_remove(head, LNK, c, i)
@@ -397,6 +400,8 @@ def _cross_event(i, par, ipar, head, D, K, LNK):
             D[i, Y] -= par[P_H]
     c = cx + nx * cy
     K[i, CELL] = c
+    K[i, CX] = cx
+    K[i, CY] = cy
     if not large_i:
         list_insert(head, LNK, c, i)
     p = K[i, PJ]

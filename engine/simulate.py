@@ -180,9 +180,7 @@ def _renumber(loop):
     """Renumber the loop's disks in Z order of their cells (every array, the heap's disks
     and the cell lists); the heap's shape and every stored number stay as they were."""
     par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst = loop.arrays
-    nx = int(ipar[L.Q_NX])
-    c = K[:, L.CELL]
-    perm = np.argsort(_zorder(c % nx, c // nx), kind="stable").astype(np.int32)
+    perm = np.argsort(_zorder(K[:, L.CX], K[:, L.CY]), kind="stable").astype(np.int32)
     inv = np.empty_like(perm)
     inv[perm] = np.arange(perm.size, dtype=np.int32)
     D[:] = D[perm]
