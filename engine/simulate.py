@@ -256,7 +256,9 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
     collapse.  ``on_sample(t, state, counters)`` is called at each of ``sample_times`` with
     a copy of the state advanced exactly to t (counters: events, pp_collisions,
     wall_collisions, mean_collisions, energy, virial — the last the running sum of
-    :attr:`RunResult.virial`).
+    :attr:`RunResult.virial`).  ``progress``: a tqdm bar (rate, ETA) over the stop rule that
+    can be measured; by default shown when stderr is a terminal or in Jupyter and off
+    otherwise (pipeline jobs), False forces it off.
     """
     xi = float(xi)
     xi_wall = xi if xi_wall is None else float(xi_wall)
@@ -279,7 +281,7 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
     tw = _time.perf_counter()
     par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst = loop.arrays
     L.setup(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, np.empty(D.shape[0]))
-    show = sys.stderr.isatty() if progress is None else bool(progress)
+    show = _progress_default() if progress is None else bool(progress)
     reason, elapsed = _drive(state, loop, stops, on_sample, show, energy0)
     wall_seconds = _time.perf_counter() - tw
     # a run that stopped at until_time is exactly there; otherwise t0 plus the time elapsed
@@ -296,6 +298,59 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
         cells=loop.cells, virial=float(fst[L.F_VIRIAL]))
 
 
+def _progress_default() -> bool:
+    """Progress is shown when stderr is a terminal or in a Jupyter kernel; pipeline jobs,
+    which have neither, stay quiet."""
+    try:
+        if sys.stderr is not None and sys.stderr.isatty():
+            return True
+    except (AttributeError, ValueError):  # a closed or replaced stderr
+        pass
+    ipy = sys.modules.get("IPython")
+    try:
+        shell = ipy.get_ipython() if ipy is not None else None
+    except Exception:  # noqa: BLE001 - any failure means "not in Jupyter"
+        shell = None
+    return shell is not None and type(shell).__name__ == "ZMQInteractiveShell"
+
+
+class _Progress:
+    """A tqdm bar (``tqdm.auto``: a terminal line or a Jupyter widget) over the stop rule
+    that can be measured: simulated time, mean collisions per disk, or the events budget;
+    tqdm gives the rate and the ETA.  tqdm is imported only when a bar is shown."""
+
+    def __init__(self, stops, n, t0, energy0):
+        from tqdm.auto import tqdm
+
+        self.n, self.t0, self.energy0 = n, t0, energy0
+        if stops.t_end < math.inf:
+            self.kind, total, unit = "time", stops.t_end, "t"
+        elif stops.target_pairs < np.iinfo(np.int64).max:
+            self.kind, total, unit = "coll", 2.0 * stops.target_pairs / n, "coll/disk"
+        elif stops.ev_budget < math.inf:
+            self.kind, total, unit = "events", float(stops.ev_budget), "events"
+        else:
+            self.kind, total, unit = "events", None, "events"
+        self.bar = tqdm(total=total, unit=unit, file=sys.stderr, dynamic_ncols=True,
+                        leave=True, desc="run", unit_scale=True,
+                        bar_format=None if total is not None else "{desc}: {n:.4g} {unit} "
+                        "[{elapsed}, {rate_fmt}{postfix}]")
+
+    def update(self, elapsed, ctr, fst):
+        pairs = 2.0 * ctr[L.C_PAIRS] / self.n
+        value = {"time": elapsed, "coll": pairs, "events": float(ctr[L.C_EVENTS])}[self.kind]
+        if self.bar.total is not None:
+            value = min(value, self.bar.total)
+        self.bar.n = value
+        e = fst[L.F_ENERGY] / self.energy0 if self.energy0 else 0.0
+        self.bar.set_postfix_str(f"t={self.t0 + elapsed:.6g} events={ctr[L.C_EVENTS]:.3e} "
+                                 f"coll/disk={pairs:.4g} E/E0={e:.4g}", refresh=False)
+        self.bar.refresh()
+
+    def close(self):
+        self.bar.close()
+
+
 def _drive(state, loop, stops, on_sample, show, energy0):
     """Call the jitted loop chunk by chunk until a stop rule holds; return (reason, elapsed).
 
@@ -309,8 +364,8 @@ def _drive(state, loop, stops, on_sample, show, energy0):
     elapsed = 0.0  # time from t0 to the loop's current origin
     k_sample = 0
     rel_samples = stops.rel_samples
-    last_report = _time.perf_counter()
     last_sort = 0
+    bar = _Progress(stops, n, t0, energy0) if show else None
 
     def counters():
         return dict(events=int(ctr[L.C_EVENTS]), pp_collisions=int(ctr[L.C_PAIRS]),
@@ -357,20 +412,17 @@ def _drive(state, loop, stops, on_sample, show, energy0):
         if code == L.R_CHUNK:
             if ctr[L.C_EVENTS] >= stops.ev_budget:
                 reason = "max_events"
-            elif show and _time.perf_counter() - last_report > 1.0:
-                last_report = _time.perf_counter()
-                sys.stderr.write(f"\r  t = {t0 + elapsed:.6g}  events = {ctr[L.C_EVENTS]:.3e}  "
-                                 f"collisions/disk = {2.0 * ctr[L.C_PAIRS] / n:.4g}  "
-                                 f"E/E0 = {fst[L.F_ENERGY] / energy0 if energy0 else 0:.4g}   ")
-                sys.stderr.flush()
+            elif bar is not None:
+                bar.update(elapsed, ctr, fst)
             continue
         if code == L.R_NOEVENTS and (stops.t_end < math.inf or k_sample < rel_samples.size):
             # nothing more will happen: later states are this one moved on, and the loop
             # reaches the remaining sample times and until_time through R_TIME
             continue
         reason = L.REASONS[code]
-    if show:
-        sys.stderr.write("\n")
+    if bar is not None:
+        bar.update(elapsed, ctr, fst)
+        bar.close()
     return reason, elapsed
 
 
