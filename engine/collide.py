@@ -44,8 +44,7 @@ def pair_rule(dx, dy, vxi, vyi, vxj, vyj, mi, mj, e):
     ci = (1.0 + e) / (1.0 + mi / mj)
     cj = (1.0 + e) / (1.0 + mj / mi)
     de = -0.5 * (1.0 - e * e) * (mi / (1.0 + mi / mj)) * bij * bij * d2
-    return (vxi + ci * bij * dx, vyi + ci * bij * dy,
-            vxj - cj * bij * dx, vyj - cj * bij * dy, de)
+    return (vxi + ci * bij * dx, vyi + ci * bij * dy, vxj - cj * bij * dx, vyj - cj * bij * dy, de)
 
 
 @njit(cache=True, inline="always")

@@ -1,10 +1,11 @@
 """Indexed 4-ary min-heap: one pending event per disk.
 
-``hk[p]`` is the key (event time) at heap slot p (children 4p+1 … 4p+4, with ``hk[N:N+4] = +inf`` as a pad), ``hd[p]`` the disk there and ``hpos[i]`` the
-slot of disk i, so a disk's key is raised or lowered in place in O(log N) and the heap holds
-exactly N entries however long the run: memory stays bounded, unlike a heap of events that
-grows with every prediction.  Keys sit next to each other in heap order, so a sift touches one
-cache line per level instead of chasing disk indices.
+``hk[p]`` is the key (event time) at heap slot p (children 4p+1 … 4p+4, with ``hk[N:N+4] =
++inf`` as a pad), ``hd[p]`` the disk there and ``hpos[i]`` the slot of disk i, so a disk's
+key is raised or lowered in place in O(log N) and the heap holds exactly N entries however
+long the run: memory stays bounded, unlike a heap of events that grows with every
+prediction. Keys sit next to each other in heap order, so a sift touches one cache line per
+level instead of chasing disk indices.
 """
 
 from __future__ import annotations

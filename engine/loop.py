@@ -42,9 +42,9 @@ import math
 import numpy as np
 from numba import njit
 
+from .cells import cell_of, list_insert, list_remove
 from .collide import pair_rule, restitution, wall_rule
 from .eventqueue import heap_build, heap_update
-from .cells import cell_of, list_insert, list_remove
 from .predict import INF, cross_time_1d, pair_time, wall_time_1d
 
 X, Y, VX, VY, TREF, R, M, TLAST = range(8)
@@ -54,9 +54,14 @@ NXT, PRV = range(2)
 
 WALLS, PERIODIC, OPEN = 0, 1, 2
 R_TIME, R_CHUNK, R_PAIRS, R_ENERGY, R_NOEVENTS, R_COLLAPSE = range(6)
-REASONS = {R_TIME: "time", R_CHUNK: "chunk", R_PAIRS: "mean_collisions",
-           R_ENERGY: "energy_fraction", R_NOEVENTS: "no_events",
-           R_COLLAPSE: "inelastic_collapse"}
+REASONS = {
+    R_TIME: "time",
+    R_CHUNK: "chunk",
+    R_PAIRS: "mean_collisions",
+    R_ENERGY: "energy_fraction",
+    R_NOEVENTS: "no_events",
+    R_COLLAPSE: "inelastic_collapse",
+}
 C_EVENTS, C_PAIRS, C_WALLS, C_CROSS, C_STALE = range(5)
 #: ``fst``: the time of the last event, the kinetic energy, and the collision virial
 #: Σ r_ij·Δp_i over the pair collisions so far (r_ij = x_i − x_j, minimum image)
@@ -114,8 +119,7 @@ def _pair_at(i, j, t, sx, sy, best, D, K):
     dtj = t - D[j, TREF]
     dx = D[j, X] + D[j, VX] * dtj + sx - D[i, X]
     dy = D[j, Y] + D[j, VY] * dtj + sy - D[i, Y]
-    dt = pair_time(dx, dy, D[j, VX] - D[i, VX], D[j, VY] - D[i, VY],
-                          D[i, R] + D[j, R], best - t)
+    dt = pair_time(dx, dy, D[j, VX] - D[i, VX], D[j, VY] - D[i, VY], D[i, R] + D[j, R], best - t)
     if dt == 0.0 and K[i, LASTP] == j and K[j, LASTP] == i:
         return INF
     return t + dt
@@ -309,8 +313,9 @@ def _pair_event(i, j, t, energy, e_target, par, ipar, D, K, ctr, fst):
         dx -= par[P_W] * np.round(dx / par[P_W])
         dy -= par[P_H] * np.round(dy / par[P_H])
     e = restitution(t, D[i, TLAST], D[j, TLAST], par[P_XI], par[P_TC])
-    vxi, vyi, vxj, vyj, de = pair_rule(dx, dy, D[i, VX], D[i, VY], D[j, VX], D[j, VY],
-                                       D[i, M], D[j, M], e)
+    vxi, vyi, vxj, vyj, de = pair_rule(
+        dx, dy, D[i, VX], D[i, VY], D[j, VX], D[j, VY], D[i, M], D[j, M], e
+    )
     # the impulse's virial, for the pressure (engine.theory): dx points from i to j
     fst[F_VIRIAL] -= D[i, M] * ((vxi - D[i, VX]) * dx + (vyi - D[i, VY]) * dy)
     D[i, VX] = vxi
@@ -409,8 +414,25 @@ def _cross_event(i, par, ipar, head, D, K, LNK):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst,
-            t_stop, max_events, target_pairs, e_target):
+def advance(
+    par,
+    ipar,
+    head,
+    large,
+    D,
+    EV,
+    K,
+    LNK,
+    hk,
+    hd,
+    hpos,
+    ctr,
+    fst,
+    t_stop,
+    max_events,
+    target_pairs,
+    e_target,
+):
     """Process events in time order until a stop rule holds; return the reason code.
 
     Stops before any event later than ``t_stop`` (R_TIME), after ``max_events`` events
@@ -443,8 +465,7 @@ def advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst,
                 ctr[C_STALE] += 1
                 j = -1
             else:
-                energy, stop = _pair_event(i, j, t, energy, e_target, par, ipar, D, K, ctr,
-                                           fst)
+                energy, stop = _pair_event(i, j, t, energy, e_target, par, ipar, D, K, ctr, fst)
                 if stop < 0 and ctr[C_PAIRS] >= target_pairs:
                     stop = R_PAIRS
         elif EV[i, WT] <= EV[i, CT]:

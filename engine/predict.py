@@ -28,9 +28,10 @@ INF = math.inf
 def pair_time(dx, dy, dvx, dvy, sigma, horizon):
     """Delay until |Δx + Δv t| = σ when it is below ``horizon`` (pass inf for any), else inf.
 
-    Stable form, see the module docstring.  The root satisfies t = c/(−b + √d) ≥ c/(−2b) because √d ≤ −b when c > 0, so a pair with
-    c ≥ −2b·horizon cannot beat the best event found so far and the square root and the
-    division are skipped.  Most candidates in a neighbourhood scan end here.
+    Stable form, see the module docstring. The root satisfies t = c/(−b + √d) ≥ c/(−2b)
+    because √d ≤ −b when c > 0, so a pair with c ≥ −2b·horizon cannot beat the best event
+    found so far and the square root and the division are skipped. Most candidates in a
+    neighbourhood scan end here.
     """
     b = dx * dvx + dy * dvy
     if b >= 0.0:

@@ -16,9 +16,9 @@ import time as _time
 import numpy as np
 
 from . import loop as L
+from .cells import plan_grid
 from .errors import InputError
 from .eventqueue import heap_arrays
-from .cells import plan_grid
 from .state import State, validate
 from .tolerances import COLLAPSE_COUNT, COLLAPSE_GAP
 
@@ -70,11 +70,17 @@ class RunResult:
 
     def attrs(self) -> dict:
         """The run attributes written into a state file by ``python -m engine run``."""
-        return dict(events=self.events, pp_collisions=self.pp_collisions,
-                    wall_collisions=self.wall_collisions, energy_initial=self.energy_initial,
-                    energy_final=self.energy_final, wall_seconds=self.wall_seconds,
-                    stop_reason=self.stop_reason, cell_crossings=self.cell_crossings,
-                    stale_events=self.stale_events)
+        return dict(
+            events=self.events,
+            pp_collisions=self.pp_collisions,
+            wall_collisions=self.wall_collisions,
+            energy_initial=self.energy_initial,
+            energy_final=self.energy_final,
+            wall_seconds=self.wall_seconds,
+            stop_reason=self.stop_reason,
+            cell_crossings=self.cell_crossings,
+            stale_events=self.stale_events,
+        )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -98,14 +104,28 @@ def _check_params(xi, xi_wall, tc):
         raise InputError(f"tc must be a finite number >= 0, got {tc}")
 
 
-def _check_stops(state, xi, xi_wall, until_time, until_mean_collisions, until_pp_collisions,
-                 until_energy_fraction, max_events, sample_times, energy0) -> _Stops:
+def _check_stops(
+    state,
+    xi,
+    xi_wall,
+    until_time,
+    until_mean_collisions,
+    until_pp_collisions,
+    until_energy_fraction,
+    max_events,
+    sample_times,
+    energy0,
+) -> _Stops:
     """Validate the stop rules and sample times; express them relative to the state's time."""
     n = state.n
     t0 = state.time
-    stops = {"until_time": until_time, "until_mean_collisions": until_mean_collisions,
-             "until_pp_collisions": until_pp_collisions,
-             "until_energy_fraction": until_energy_fraction, "max_events": max_events}
+    stops = {
+        "until_time": until_time,
+        "until_mean_collisions": until_mean_collisions,
+        "until_pp_collisions": until_pp_collisions,
+        "until_energy_fraction": until_energy_fraction,
+        "max_events": max_events,
+    }
     for name, v in stops.items():
         if v is not None and not (math.isfinite(float(v)) and float(v) >= 0):
             raise InputError(f"{name} must be a finite number >= 0, got {v}")
@@ -115,15 +135,23 @@ def _check_stops(state, xi, xi_wall, until_time, until_mean_collisions, until_pp
             raise InputError(f"{name} must be a whole number, got {v}")
     if until_time is not None and until_time < t0:
         raise InputError(f"until_time {until_time} is before the state's time {t0}")
-    can_end = (until_time is not None or max_events is not None
-               or (until_mean_collisions is not None or until_pp_collisions is not None)
-               or (until_energy_fraction is not None and until_energy_fraction > 0
-                   and min(xi, xi_wall) < 1.0)
-               or state.boundary == "open")
+    can_end = (
+        until_time is not None
+        or max_events is not None
+        or (until_mean_collisions is not None or until_pp_collisions is not None)
+        or (
+            until_energy_fraction is not None
+            and until_energy_fraction > 0
+            and min(xi, xi_wall) < 1.0
+        )
+        or state.boundary == "open"
+    )
     if not can_end:
-        raise InputError("no stop condition that can end the run: give until_time, "
-                         "until_mean_collisions, max_events, or until_energy_fraction > 0 "
-                         "with xi < 1 (an inelastic gas never loses all its energy)")
+        raise InputError(
+            "no stop condition that can end the run: give until_time, "
+            "until_mean_collisions, max_events, or until_energy_fraction > 0 "
+            "with xi < 1 (an inelastic gas never loses all its energy)"
+        )
     if sample_times is None:
         sample_times = np.empty(0)
     sample_times = np.sort(np.asarray(sample_times, dtype=np.float64))
@@ -144,11 +172,15 @@ def _check_stops(state, xi, xi_wall, until_time, until_mean_collisions, until_pp
         reason = "energy_fraction"
     # Every time the loop sees is relative to t0: no arithmetic happens at the scale of t0
     # (a float64 at 1e15 holds ±0.125); t0 is added only to what is reported.
-    return _Stops(t_end=math.inf if until_time is None else float(until_time) - t0,
-                  samples=sample_times, rel_samples=sample_times - t0,
-                  target_pairs=target_pairs, e_target=e_target,
-                  ev_budget=math.inf if max_events is None else int(max_events),
-                  reason_at_start=reason)
+    return _Stops(
+        t_end=math.inf if until_time is None else float(until_time) - t0,
+        samples=sample_times,
+        rel_samples=sample_times - t0,
+        target_pairs=target_pairs,
+        e_target=e_target,
+        ev_budget=math.inf if max_events is None else int(max_events),
+        reason_at_start=reason,
+    )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -167,12 +199,14 @@ class _Loop:
 
 def _zorder(cx, cy):
     """Morton (Z-order) key of integer cell coordinates below 2^16."""
+
     def spread(v):
         v = v.astype(np.uint64) & 0xFFFF
         v = (v | (v << 8)) & 0x00FF00FF
         v = (v | (v << 4)) & 0x0F0F0F0F
         v = (v | (v << 2)) & 0x33333333
         return (v | (v << 1)) & 0x55555555
+
     return spread(cx) | (spread(cy) << np.uint64(1))
 
 
@@ -183,9 +217,9 @@ def _renumber(loop):
     perm = np.argsort(_zorder(K[:, L.CX], K[:, L.CY]), kind="stable").astype(np.int32)
     inv = np.empty_like(perm)
     inv[perm] = np.arange(perm.size, dtype=np.int32)
-    D[:] = D[perm]
-    EV[:] = EV[perm]
-    K[:] = K[perm]
+    for a in (D, EV, K):  # column by column: the temporary is one column, not the array
+        for col in range(a.shape[1]):
+            a[:, col] = a[perm, col]
     for col in (L.PJ, L.LASTP):
         v = K[:, col]
         m = v >= 0
@@ -199,8 +233,9 @@ def _renumber(loop):
 
 def _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0) -> _Loop:
     """Lay the grid, fill the loop's arrays and pack the kernel parameters."""
-    grid, nx, ny, large_mask = plan_grid(state.radius, state.box_width, state.box_height,
-                                         state.boundary, cell_factor, use_grid)
+    grid, nx, ny, large_mask = plan_grid(
+        state.radius, state.box_width, state.box_height, state.boundary, cell_factor, use_grid
+    )
     W, H = state.box_width, state.box_height
     resort = bool(grid) and state.n >= RESORT_MIN_N
     if resort:  # the first renumbering: Z order of the cells at the start
@@ -222,30 +257,53 @@ def _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0) -> _Loop:
     vmax = float(np.sqrt((state.vx**2 + state.vy**2).max()))
     t_scale = min(W, H) / vmax if vmax > 0 else 1.0
     par, ipar = L.pack_params(
-        box_width=W, box_height=H, cell_width=W / nx, cell_height=H / ny, xi=xi,
-        xi_wall=xi_wall, tc=tc, collapse_gap=COLLAPSE_GAP * t_scale,
+        box_width=W,
+        box_height=H,
+        cell_width=W / nx,
+        cell_height=H / ny,
+        xi=xi,
+        xi_wall=xi_wall,
+        tc=tc,
+        collapse_gap=COLLAPSE_GAP * t_scale,
         small_radius_max=float(state.radius[~large_mask].max()),
         boundary={"walls": L.WALLS, "periodic": L.PERIODIC, "open": L.OPEN}[state.boundary],
-        grid=int(grid), nx=nx, ny=ny, collapse_count=COLLAPSE_COUNT)
+        grid=int(grid),
+        nx=nx,
+        ny=ny,
+        collapse_count=COLLAPSE_COUNT,
+    )
     large = np.flatnonzero(large_mask).astype(np.int32)
     hk, hd, hpos = heap_arrays(state.n)
     ctr = np.zeros(5, np.int64)
     fst = np.array([0.0, energy0, 0.0])  # L.F_TIME, L.F_ENERGY, L.F_VIRIAL
     arrays = (par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst)
-    return _Loop(arrays, D, K, ctr, fst, (nx, ny, int(large.size)) if grid else (0, 0, 0),
-                 ids, resort)
+    return _Loop(
+        arrays, D, K, ctr, fst, (nx, ny, int(large.size)) if grid else (0, 0, 0), ids, resort
+    )
 
 
 def _compiled() -> bool:
     return bool(L.advance.signatures)
 
 
-def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: float = 0.0,
-        until_time: float | None = None, until_mean_collisions: float | None = None,
-        until_pp_collisions: int | None = None, until_energy_fraction: float | None = None,
-        max_events: int | None = None, sample_times=None, on_sample=None,
-        cell_factor: float | None = None, use_grid: bool | None = None,
-        progress: bool | None = None, check: bool = True) -> RunResult:
+def run(
+    state: State,
+    *,
+    xi: float = 1.0,
+    xi_wall: float | None = None,
+    tc: float = 0.0,
+    until_time: float | None = None,
+    until_mean_collisions: float | None = None,
+    until_pp_collisions: int | None = None,
+    until_energy_fraction: float | None = None,
+    max_events: int | None = None,
+    sample_times=None,
+    on_sample=None,
+    cell_factor: float | None = None,
+    use_grid: bool | None = None,
+    progress: bool | None = None,
+    check: bool = True,
+) -> RunResult:
     """Run the event-driven simulation of ``state`` until a stop condition holds.
 
     Stop conditions (any that is given ends the run; at least one must be able to):
@@ -267,9 +325,18 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
     if check:
         validate(state)
     energy0 = state.kinetic_energy()
-    stops = _check_stops(state, xi, xi_wall, until_time, until_mean_collisions,
-                         until_pp_collisions, until_energy_fraction, max_events, sample_times,
-                         energy0)
+    stops = _check_stops(
+        state,
+        xi,
+        xi_wall,
+        until_time,
+        until_mean_collisions,
+        until_pp_collisions,
+        until_energy_fraction,
+        max_events,
+        sample_times,
+        energy0,
+    )
     loop = _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0)
 
     tc0 = _time.perf_counter()
@@ -285,17 +352,25 @@ def run(state: State, *, xi: float = 1.0, xi_wall: float | None = None, tc: floa
     reason, elapsed = _drive(state, loop, stops, on_sample, show, energy0)
     wall_seconds = _time.perf_counter() - tw
     # a run that stopped at until_time is exactly there; otherwise t0 plus the time elapsed
-    final = _snapshot(state, loop, float(until_time) if reason == "time"
-                      else state.time + elapsed)
+    final = _snapshot(state, loop, float(until_time) if reason == "time" else state.time + elapsed)
     collisions = np.empty(state.n, np.int64)
     collisions[loop.ids] = K[:, L.COLL]
     return RunResult(
-        state=final, collisions=collisions, events=int(ctr[L.C_EVENTS]),
-        pp_collisions=int(ctr[L.C_PAIRS]), wall_collisions=int(ctr[L.C_WALLS]),
-        cell_crossings=int(ctr[L.C_CROSS]), stale_events=int(ctr[L.C_STALE]),
-        energy_initial=energy0, energy_final=final.kinetic_energy(),
-        wall_seconds=wall_seconds, compile_seconds=compile_seconds, stop_reason=reason,
-        cells=loop.cells, virial=float(fst[L.F_VIRIAL]))
+        state=final,
+        collisions=collisions,
+        events=int(ctr[L.C_EVENTS]),
+        pp_collisions=int(ctr[L.C_PAIRS]),
+        wall_collisions=int(ctr[L.C_WALLS]),
+        cell_crossings=int(ctr[L.C_CROSS]),
+        stale_events=int(ctr[L.C_STALE]),
+        energy_initial=energy0,
+        energy_final=final.kinetic_energy(),
+        wall_seconds=wall_seconds,
+        compile_seconds=compile_seconds,
+        stop_reason=reason,
+        cells=loop.cells,
+        virial=float(fst[L.F_VIRIAL]),
+    )
 
 
 def _progress_default() -> bool:
@@ -331,10 +406,18 @@ class _Progress:
             self.kind, total, unit = "events", float(stops.ev_budget), "events"
         else:
             self.kind, total, unit = "events", None, "events"
-        self.bar = tqdm(total=total, unit=unit, file=sys.stderr, dynamic_ncols=True,
-                        leave=True, desc="run", unit_scale=True,
-                        bar_format=None if total is not None else "{desc}: {n:.4g} {unit} "
-                        "[{elapsed}, {rate_fmt}{postfix}]")
+        self.bar = tqdm(
+            total=total,
+            unit=unit,
+            file=sys.stderr,
+            dynamic_ncols=True,
+            leave=True,
+            desc="run",
+            unit_scale=True,
+            bar_format=None
+            if total is not None
+            else "{desc}: {n:.4g} {unit} [{elapsed}, {rate_fmt}{postfix}]",
+        )
 
     def update(self, elapsed, ctr, fst):
         pairs = 2.0 * ctr[L.C_PAIRS] / self.n
@@ -343,8 +426,11 @@ class _Progress:
             value = min(value, self.bar.total)
         self.bar.n = value
         e = fst[L.F_ENERGY] / self.energy0 if self.energy0 else 0.0
-        self.bar.set_postfix_str(f"t={self.t0 + elapsed:.6g} events={ctr[L.C_EVENTS]:.3e} "
-                                 f"coll/disk={pairs:.4g} E/E0={e:.4g}", refresh=False)
+        self.bar.set_postfix_str(
+            f"t={self.t0 + elapsed:.6g} events={ctr[L.C_EVENTS]:.3e} "
+            f"coll/disk={pairs:.4g} E/E0={e:.4g}",
+            refresh=False,
+        )
         self.bar.refresh()
 
     def close(self):
@@ -368,10 +454,14 @@ def _drive(state, loop, stops, on_sample, show, energy0):
     bar = _Progress(stops, n, t0, energy0) if show else None
 
     def counters():
-        return dict(events=int(ctr[L.C_EVENTS]), pp_collisions=int(ctr[L.C_PAIRS]),
-                    wall_collisions=int(ctr[L.C_WALLS]),
-                    mean_collisions=2.0 * ctr[L.C_PAIRS] / n, energy=float(fst[L.F_ENERGY]),
-                    virial=float(fst[L.F_VIRIAL]))
+        return dict(
+            events=int(ctr[L.C_EVENTS]),
+            pp_collisions=int(ctr[L.C_PAIRS]),
+            wall_collisions=int(ctr[L.C_WALLS]),
+            mean_collisions=2.0 * ctr[L.C_PAIRS] / n,
+            energy=float(fst[L.F_ENERGY]),
+            virial=float(fst[L.F_VIRIAL]),
+        )
 
     def rebase(tl):
         """Bring every disk to the loop's time tl and make tl the new origin."""
@@ -389,8 +479,7 @@ def _drive(state, loop, stops, on_sample, show, energy0):
             reason = "max_events"
             break
         chunk = int(min(CHUNK, remaining))
-        code = L.advance(*loop.arrays, t_stop - elapsed, chunk, stops.target_pairs,
-                         stops.e_target)
+        code = L.advance(*loop.arrays, t_stop - elapsed, chunk, stops.target_pairs, stops.e_target)
         if code == L.R_TIME:
             rebase(t_stop - elapsed)
             if t_stop == next_sample:
@@ -405,8 +494,11 @@ def _drive(state, loop, stops, on_sample, show, energy0):
         # the loop stopped at an event: move the origin there to keep clocks small
         rebase(fst[L.F_TIME])
         fst[L.F_TIME] = 0.0
-        if (code == L.R_CHUNK and loop.resort
-                and ctr[L.C_EVENTS] - last_sort >= RESORT_EVENTS_PER_DISK * n):
+        if (
+            code == L.R_CHUNK
+            and loop.resort
+            and ctr[L.C_EVENTS] - last_sort >= RESORT_EVENTS_PER_DISK * n
+        ):
             _renumber(loop)
             last_sort = ctr[L.C_EVENTS]
         if code == L.R_CHUNK:
@@ -441,9 +533,16 @@ def _snapshot(state, loop, t_abs) -> State:
         ys = np.mod(ys, H)
         xs[xs >= W] -= W
         ys[ys >= H] -= H
-    return dataclasses.replace(state, x=xs, y=ys, vx=vxs, vy=vys,
-                               radius=state.radius.copy(), mass=state.mass.copy(),
-                               time=float(t_abs))
+    return dataclasses.replace(
+        state,
+        x=xs,
+        y=ys,
+        vx=vxs,
+        vy=vys,
+        radius=state.radius.copy(),
+        mass=state.mass.copy(),
+        time=float(t_abs),
+    )
 
 
 def _warm():
@@ -457,14 +556,43 @@ def _warm():
     D[:, L.R] = 0.05
     D[:, L.M] = 1.0
     D[:, L.TLAST] = -np.inf
-    par, ipar = L.pack_params(box_width=1.0, box_height=1.0, cell_width=1.0, cell_height=1.0,
-                              xi=1.0, xi_wall=1.0, tc=0.0, collapse_gap=1e-12,
-                              small_radius_max=0.05, boundary=L.WALLS, grid=0, nx=1, ny=1,
-                              collapse_count=100)
+    par, ipar = L.pack_params(
+        box_width=1.0,
+        box_height=1.0,
+        cell_width=1.0,
+        cell_height=1.0,
+        xi=1.0,
+        xi_wall=1.0,
+        tc=0.0,
+        collapse_gap=1e-12,
+        small_radius_max=0.05,
+        boundary=L.WALLS,
+        grid=0,
+        nx=1,
+        ny=1,
+        collapse_count=100,
+    )
     hk, hd, hpos = heap_arrays(n)
     large = np.zeros(0, np.int32)
     L.setup(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, np.empty(D.shape[0]))
-    L.advance(par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, np.zeros(5, np.int64),
-              np.zeros(3), 1.0, 10, 1 << 60, -1.0)
+    L.advance(
+        par,
+        ipar,
+        head,
+        large,
+        D,
+        EV,
+        K,
+        LNK,
+        hk,
+        hd,
+        hpos,
+        np.zeros(5, np.int64),
+        np.zeros(3),
+        1.0,
+        10,
+        1 << 60,
+        -1.0,
+    )
     L.sync(0.0, D)
     L.shift(0.0, D, EV, hk)

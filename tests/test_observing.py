@@ -9,8 +9,8 @@ import sys
 import numpy as np
 import pytest
 
-from engine import make_state, run
 import engine.simulate as S
+from engine import make_state, run
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -29,6 +29,7 @@ def gas(n=400, r=0.004, boundary="walls", seed=2):
 
 # ============================================================================ progress
 
+
 def test_progress_off_writes_nothing(capfd):
     run(gas(), until_mean_collisions=5, progress=False)
     assert capfd.readouterr().err == ""
@@ -41,9 +42,14 @@ def test_progress_default_is_off_without_a_terminal(capfd):
     assert capfd.readouterr().err == ""
 
 
-@pytest.mark.parametrize("stop, unit", [(dict(until_mean_collisions=40), "coll/disk"),
-                                        (dict(until_time=2.0), "t"),
-                                        (dict(max_events=60_000), "events")])
+@pytest.mark.parametrize(
+    "stop, unit",
+    [
+        (dict(until_mean_collisions=40), "coll/disk"),
+        (dict(until_time=2.0), "t"),
+        (dict(max_events=60_000), "events"),
+    ],
+)
 def test_progress_bar_over_the_stop_rule(monkeypatch, capfd, stop, unit):
     monkeypatch.setattr(S, "CHUNK", 5000)
     res = run(gas(), progress=True, **stop)
@@ -53,9 +59,12 @@ def test_progress_bar_over_the_stop_rule(monkeypatch, capfd, stop, unit):
 
 
 def test_tqdm_is_imported_only_when_progress_is_shown():
-    code = ("import sys; sys.path.insert(0, 'tests'); from test_observing import gas; "
-            "from engine import run; run(gas(), until_mean_collisions=2); "
-            "print('tqdm' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
-                         text=True, check=True)
+    code = (
+        "import sys; sys.path.insert(0, 'tests'); from test_observing import gas; "
+        "from engine import run; run(gas(), until_mean_collisions=2); "
+        "print('tqdm' in sys.modules)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True
+    )
     assert out.stdout.strip() == "False"
