@@ -1,0 +1,143 @@
+"""``python -m engine observe``: run a state file and measure pressure, g(r) and the MSD.
+
+    python -m engine observe --init IN.nc --out OBS.nc --until-time T [--samples 201]
+        [--periodic] [--equilibrate K] [--segments 20] [--g-bins 100] [--g-rmax R]
+        [--max-lag L]
+
+Equilibrates elastically for ``--equilibrate`` collisions per disk (default 0), then runs an
+elastic segment of duration T sampled at ``--samples`` equally spaced times and writes a
+netCDF file with the compressibility factor Z and pressure P from the collision virial (mean
+and standard error over ``--segments`` consecutive intervals, and Henderson's Z at the box's
+area fraction beside it), g(r) (minimum image if periodic, the rectangle's covariogram
+correction with walls) and the mean squared displacement (unwrapped if periodic; refused when
+the samples are too sparse).  The formulas: :mod:`engine.theory.observables`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def register(sub):
+    from .run import _count, _float
+
+    p = sub.add_parser(
+        "observe",
+        help="pressure, g(r) and MSD of a run",
+        description=__doc__.split("\n\n")[0],
+    )
+    p.add_argument("--init", required=True, help="input state file (netCDF)")
+    p.add_argument("--out", required=True, help="output netCDF file of the observables")
+    p.add_argument("--until-time", type=_float, required=True, help="duration T of the run")
+    p.add_argument("--samples", type=_count, default=201, help="samples in [0, T]")
+    p.add_argument("--periodic", action="store_true", help="periodic box (overrides the file)")
+    p.add_argument("--equilibrate", type=_float, default=0.0, help="collisions per disk first")
+    p.add_argument("--segments", type=_count, default=20, help="intervals for the error bar")
+    p.add_argument("--g-bins", type=_count, default=100)
+    p.add_argument("--g-rmax", type=_float, default=None, help="default: 5 mean diameters")
+    p.add_argument("--max-lag", type=_count, default=None, help="MSD lags (default: all)")
+    p.set_defaults(func=main)
+
+
+def main(args) -> int:
+    import xarray as xr
+
+    from .. import __version__, source_hash
+    from ..errors import InputError
+    from ..io import check_writable, to_netcdf
+    from ..simulate import run
+    from ..state import read_state
+    from ..theory import observables as obs
+
+    check_writable(args.out)
+    st = read_state(args.init, check=False)
+    if args.periodic:
+        st = st.replace(boundary="periodic")
+    if st.boundary == "open":
+        raise InputError("observe needs a box (walls or periodic), not an open system")
+    if args.samples < 3 or args.until_time <= 0:
+        raise InputError("observe needs --samples >= 3 and --until-time > 0")
+    if not 1 <= args.segments <= args.samples - 1:
+        raise InputError(f"--segments must be 1 … {args.samples - 1}")
+    if args.equilibrate > 0:
+        st = run(st, until_mean_collisions=args.equilibrate).state
+    ts = st.time + np.linspace(0.0, args.until_time, args.samples)
+    rec = obs.Samples()
+    res = run(st, until_time=ts[-1], sample_times=ts, on_sample=rec.on_sample)
+    a = rec.arrays()
+    W, H = st.box_width, st.box_height
+    area = W * H
+    n = st.n
+    z, zm, zs = obs.compressibility(a["t"], a["virial"], a["energy"], n, args.segments)
+    p, pm, ps = obs.pressure(a["t"], a["virial"], a["energy"], n, area, args.segments)
+    phi = float(np.sum(np.pi * st.radius**2) / area)
+    sigma = 2.0 * float(np.mean(st.radius))
+    rmax = args.g_rmax if args.g_rmax is not None else 5.0 * sigma
+    if st.periodic:
+        rmax = min(rmax, 0.499 * min(W, H))
+    try:
+        r, g, gs = obs.radial_distribution(
+            a["x"], a["y"], (W, H), rmax, args.g_bins, st.periodic, st.radius
+        )
+        lag, m, ms = obs.msd(a["t"], a["x"], a["y"], (W, H), st.periodic, args.max_lag)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    ds = xr.Dataset(
+        {
+            "Z_segment": (
+                "segment",
+                z,
+                {
+                    "units": "1",
+                    "long_name": "compressibility factor PA/(NkT) per segment (collision virial)",
+                },
+            ),
+            "P_segment": (
+                "segment",
+                p,
+                {"units": "energy / box length2", "long_name": "pressure per segment"},
+            ),
+            "Z": ((), zm, {"units": "1", "long_name": "mean compressibility factor"}),
+            "Z_sem": ((), zs, {"units": "1", "long_name": "standard error over segments"}),
+            "P": ((), pm, {"units": "energy / box length2", "long_name": "mean pressure"}),
+            "P_sem": ((), ps, {"units": "energy / box length2", "long_name": "standard error"}),
+            "Z_henderson": (
+                (),
+                float(obs.henderson_Z(phi)),
+                {"units": "1", "long_name": "Henderson (1975) Z at phi"},
+            ),
+            "g": ("r", g, {"units": "1", "long_name": "radial distribution function"}),
+            "g_sem": ("r", gs, {"units": "1", "long_name": "standard error over samples"}),
+            "msd": ("lag", m, {"units": "box length2", "long_name": "mean squared displacement"}),
+            "msd_sem": (
+                "lag",
+                ms,
+                {"units": "box length2", "long_name": "standard error over disks"},
+            ),
+        },
+        coords={
+            "r": ("r", r, {"units": "box length", "long_name": "pair distance (bin centre)"}),
+            "lag": ("lag", lag, {"units": "time unit", "long_name": "time lag"}),
+        },
+        attrs={
+            "title": "observables of a hard-disk run (engine.theory.observables)",
+            "Conventions": "CF-1.8",
+            "init_file": str(args.init),
+            "n": n,
+            "area_fraction": phi,
+            "boundary": st.boundary,
+            "duration": float(args.until_time),
+            "samples": int(args.samples),
+            "segments": int(args.segments),
+            "equilibrate": float(args.equilibrate),
+            "pp_collisions": int(res.pp_collisions),
+            "engine_version": __version__,
+            "engine_source_hash": source_hash(),
+        },
+    )
+    to_netcdf(ds, args.out)
+    print(
+        f"N = {n}, phi = {phi:.4g}, {st.boundary}: Z = {zm:.4f} +- {zs:.4f} "
+        f"(Henderson {float(obs.henderson_Z(phi)):.4f}), P = {pm:.5g} +- {ps:.2g}"
+    )
+    return 0
