@@ -18,7 +18,9 @@ from engine import make_state, run
 from engine.eventqueue import ARITY, heap_arrays, heap_build, heap_update
 
 
-def gas(n=600, r=0.006, boundary="periodic", seed=3, shuffle=True):
+def gas(n=600, r=0.006, boundary="periodic", seed=3, shuffle=True, mix=True):
+    """A jittered square lattice, unit speeds in random directions; ``mix``: every fourth
+    disk smaller and lighter; ``shuffle``: numbered in random order."""
     rng = np.random.default_rng(seed)
     k = int(np.ceil(np.sqrt(n)))
     g = (np.arange(k) + 0.5) / k
@@ -27,8 +29,9 @@ def gas(n=600, r=0.006, boundary="periodic", seed=3, shuffle=True):
     x = X.ravel()[:n] + rng.uniform(-0.4, 0.4, n) * free
     y = Y.ravel()[:n] + rng.uniform(-0.4, 0.4, n) * free
     th = rng.uniform(0, 2 * np.pi, n)
-    radius = np.where(np.arange(n) % 4 == 0, 0.7 * r, r)
-    mass = np.where(np.arange(n) % 4 == 0, 0.5, 1.0)
+    small = (np.arange(n) % 4 == 0) & mix
+    radius = np.where(small, 0.7 * r, r)
+    mass = np.where(small, 0.5, 1.0)
     p = rng.permutation(n) if shuffle else np.arange(n)
     return make_state(
         x[p], y[p], np.cos(th)[p], np.sin(th)[p], radius[p], mass[p], boundary=boundary

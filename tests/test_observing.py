@@ -6,25 +6,20 @@ import os
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 
 import engine.simulate as S
-from engine import make_state, run
+
+sys.path.insert(0, os.path.dirname(__file__))
+from test_locality import gas as lattice_gas  # noqa: E402
+
+from engine import run
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def gas(n=400, r=0.004, boundary="walls", seed=2):
-    rng = np.random.default_rng(seed)
-    k = int(np.ceil(np.sqrt(n)))
-    g = (np.arange(k) + 0.5) / k
-    X, Y = np.meshgrid(g, g)
-    free = 1.0 / k - 2 * r
-    x = X.ravel()[:n] + rng.uniform(-0.4, 0.4, n) * free
-    y = Y.ravel()[:n] + rng.uniform(-0.4, 0.4, n) * free
-    th = rng.uniform(0, 2 * np.pi, n)
-    return make_state(x, y, np.cos(th), np.sin(th), r, 1.0, boundary=boundary)
+    return lattice_gas(n, r, boundary, seed, shuffle=False, mix=False)
 
 
 # ============================================================================ progress
