@@ -11,6 +11,7 @@ import argparse
 import sys
 
 from ..errors import InputError
+from ..io import check_writable
 from . import crater, merge, pack, run, scene, show, stability, worktime
 
 #: the subcommands, in the order of ``--help``
@@ -38,6 +39,10 @@ def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        # every output path is checked before any work, so a bad one costs nothing
+        for name in ("out", "out_md", "out_nc", "out_png", "trajectory"):
+            if getattr(args, name, None) is not None:
+                check_writable(getattr(args, name))
         return int(args.func(args) or 0)
     except InputError as exc:
         sys.stderr.write(f"error: {exc}\n")
