@@ -440,9 +440,11 @@ class _Progress:
 def _drive(state, loop, stops, on_sample, show, energy0):
     """Call the jitted loop chunk by chunk until a stop rule holds; return (reason, elapsed).
 
-    The loop's clock starts at 0; after each call every disk is brought to the time reached
-    and that time, in the loop's own small units, becomes the new origin (``elapsed`` sums
-    them).  Samples are taken at the loop's relative times.
+    The loop's clock starts at 0; at the end of each chunk (every CHUNK events counted from
+    the start) every disk is brought to the time reached and that time, in the loop's own
+    small units, becomes the new origin (``elapsed`` sums them).  A sample stop moves
+    nothing: the sample is computed from the local clocks into a copy, so a run with
+    samples ends in the same bits as the run without them.
     """
     par, ipar, head, large, D, EV, K, LNK, hk, hd, hpos, ctr, fst = loop.arrays
     n = state.n
@@ -478,17 +480,24 @@ def _drive(state, loop, stops, on_sample, show, energy0):
         if remaining <= 0:
             reason = "max_events"
             break
-        chunk = int(min(CHUNK, remaining))
+        # chunks end at multiples of CHUNK events from the run's start, wherever the samples
+        # fall, so that the origin moves (and the round-off goes) the same way with or
+        # without them
+        chunk = int(min(CHUNK - ctr[L.C_EVENTS] % CHUNK, remaining))
         code = L.advance(*loop.arrays, t_stop - elapsed, chunk, stops.target_pairs, stops.e_target)
         if code == L.R_TIME:
-            rebase(t_stop - elapsed)
+            end = t_stop >= stops.t_end
+            if end:
+                rebase(t_stop - elapsed)
             if t_stop == next_sample:
                 while k_sample < rel_samples.size and rel_samples[k_sample] <= t_stop:
                     if on_sample is not None:
+                        # computed from the local clocks into a copy: nothing is written
+                        # back, so observing never changes the run
                         ts = float(stops.samples[k_sample])
-                        on_sample(ts, _snapshot(state, loop, ts), counters())
+                        on_sample(ts, _snapshot(state, loop, ts, t_stop - elapsed), counters())
                     k_sample += 1
-            if t_stop >= stops.t_end:
+            if end:
                 reason = "time"
             continue
         # the loop stopped at an event: move the origin there to keep clocks small
@@ -518,13 +527,21 @@ def _drive(state, loop, stops, on_sample, show, energy0):
     return reason, elapsed
 
 
-def _snapshot(state, loop, t_abs) -> State:
-    """A State at absolute time t_abs (clocks synchronised), positions wrapped if periodic,
-    in the user's order."""
+def _snapshot(state, loop, t_abs, t_loop=None) -> State:
+    """A State at absolute time t_abs, positions wrapped if periodic, in the user's order.
+
+    Without ``t_loop`` the clocks are synchronised (every TREF is the current time); with it,
+    each position is computed as X + VX (t_loop − TREF), the loop's own arithmetic
+    (:func:`engine.loop.sync`), into a copy: the loop's arrays are not touched.
+    """
     D, ids = loop.D, loop.ids
     xs, ys, vxs, vys = (np.empty(state.n) for _ in range(4))
-    xs[ids] = D[:, L.X]
-    ys[ids] = D[:, L.Y]
+    if t_loop is None:
+        xs[ids] = D[:, L.X]
+        ys[ids] = D[:, L.Y]
+    else:
+        xs[ids] = D[:, L.X] + D[:, L.VX] * (t_loop - D[:, L.TREF])
+        ys[ids] = D[:, L.Y] + D[:, L.VY] * (t_loop - D[:, L.TREF])
     vxs[ids] = D[:, L.VX]
     vys[ids] = D[:, L.VY]
     if state.periodic:

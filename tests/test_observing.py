@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import engine.simulate as S
@@ -63,3 +64,75 @@ def test_tqdm_is_imported_only_when_progress_is_shown():
         [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True
     )
     assert out.stdout.strip() == "False"
+
+
+# ============================================================================ samples
+
+PHYSICS = {
+    "walls, xi=1": ("walls", {}),
+    "periodic, xi=1": ("periodic", {}),
+    "walls, xi<1, TC": ("walls", dict(xi=0.8, tc=1e-4)),
+    "periodic, xi<1, TC": ("periodic", dict(xi=0.9, xi_wall=0.9, tc=1e-4)),
+}
+
+
+def _run(boundary, physics, times=None, until_time=3.0, **kw):
+    got = []
+
+    def on_sample(t, st, counters):
+        got.append((t, st))
+
+    res = run(
+        gas(boundary=boundary),
+        until_time=until_time,
+        sample_times=times,
+        on_sample=on_sample if times is not None else None,
+        **physics,
+        **kw,
+    )
+    return res, got
+
+
+def _same_bits(a, b):
+    return all(
+        np.array_equal(getattr(a.state, f), getattr(b.state, f)) for f in ("x", "y", "vx", "vy")
+    ) and np.array_equal(a.collisions, b.collisions)
+
+
+@pytest.mark.parametrize("resort", [False, True])
+@pytest.mark.parametrize("name", list(PHYSICS))
+def test_samples_never_change_the_run(monkeypatch, name, resort):
+    """The same run without samples, with 5 and with 23 ends in identical bits (with chunk
+    boundaries, where the origin moves, and the renumbering of the disks, inside it)."""
+    monkeypatch.setattr(S, "CHUNK", 4000)
+    if resort:
+        monkeypatch.setattr(S, "RESORT_MIN_N", 0)
+        monkeypatch.setattr(S, "RESORT_EVENTS_PER_DISK", 3.0)
+    boundary, physics = PHYSICS[name]
+    bare, _ = _run(boundary, physics)
+    for k in (5, 23):
+        res, got = _run(boundary, physics, list(np.linspace(0.1, 2.9, k)))
+        assert len(got) == k
+        assert _same_bits(res, bare)
+        assert (res.events, res.pp_collisions, res.virial, res.energy_final) == (
+            bare.events,
+            bare.pp_collisions,
+            bare.virial,
+            bare.energy_final,
+        )
+    assert bare.events > 3 * 4000  # the run crossed chunk boundaries
+
+
+@pytest.mark.parametrize("name", list(PHYSICS))
+def test_a_sample_is_the_state_of_a_run_stopped_then(monkeypatch, name):
+    monkeypatch.setattr(S, "CHUNK", 4000)
+    boundary, physics = PHYSICS[name]
+    times = [0.37, 1.2, 2.45]
+    _, got = _run(boundary, physics, times)
+    for t, st in got:
+        stopped, _ = _run(boundary, physics, until_time=t)
+        assert stopped.state.time == st.time == t
+        for f in ("x", "y", "vx", "vy"):
+            np.testing.assert_allclose(
+                getattr(st, f), getattr(stopped.state, f), rtol=0, atol=1e-12
+            )
