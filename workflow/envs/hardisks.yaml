@@ -14,4 +14,5 @@ dependencies:
   - pillow
   - pyyaml
   - scipy >=1.11
+  - tqdm >=4.66
   - pip
