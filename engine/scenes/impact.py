@@ -97,6 +97,24 @@ def _crater(p):
     nb = bed.n
     r_bed = float(bed.radius[0])
     size = theory.crater_size(st.x[:nb], st.y[:nb], f.x[:nb], f.y[:nb], r_bed)
+    # the measures that do not scale with the bed (engine.theory.crater); the projectile's
+    # path for its penetration comes from a run sampled every 0.1 r/v0 (sampling does not
+    # change a run, so it repeats the recorded run's trajectory)
+    track = theory.crater.ProjectileTrack()
+    horizon = 100.0 * st.box_height / abs(p["v0"])
+    times = theory.crater.track_times(horizon, r_bed, p["v0"])
+    run(st, sample_times=times, on_sample=track.on_sample, **kw)
+    measures = theory.crater.crater_measures(
+        st.x[:nb],
+        st.y[:nb],
+        f.x[:nb],
+        f.y[:nb],
+        r_bed,
+        float(st.x[-1]),
+        float(st.radius[-1]),
+        p["v0"],
+        track,
+    )
     proj = np.zeros(st.n, np.int8)
     proj[-1] = 1
     data = {
@@ -115,6 +133,7 @@ def _crater(p):
         ),
         "crater_size": var((), size, "1", "fraction of bed disks displaced by more than 0.1 r"),
     }
+    data.update({k: var((), v, *theory.crater.MEASURES[k]) for k, v in measures.items()})
     coords = {}
     if frames is not None:
         data["frame_x"] = var(("frame", "particle"), frames[0], U_LEN, "x in the frame")

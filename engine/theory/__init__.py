@@ -2,17 +2,31 @@
 
 One module per law: :mod:`.maxwell` (the 2D Maxwell–Boltzmann law, temperatures),
 :mod:`.scattering` (two-body scattering of hard disks), :mod:`.kinetic` (Enskog's collision
-frequency, Haff's law), :mod:`.garzo_dufty` (homogeneous cooling of a binary mixture),
-:mod:`.fit` (Kolmogorov–Smirnov goodness of fit) and :mod:`.crater` (crater measures).  Plain
+frequency, Haff's law with the first Sonine correction, the temperature relative to the local
+flow), :mod:`.garzo_dufty` (homogeneous cooling of a binary mixture),
+:mod:`.fit` (Kolmogorov–Smirnov goodness of fit) and :mod:`.crater` (crater measures: the seed's
+size and the measures that do not scale with the bed) and :mod:`.observables` (pressure from
+the collision virial, g(r), mean squared displacement).  Plain
 numpy and scipy; no engine import.
 """
 
 from __future__ import annotations
 
-from .crater import crater_size, displaced
+from . import observables
+from .crater import crater_measures, crater_size, displaced, displaced_count
 from .fit import KS_MEAN, ks_distance, ks_pvalue, ks_uniform
 from .garzo_dufty import cooling_rates, hcs_temperature_ratio
-from .kinetic import enskog_frequency, haff_B, haff_tau, haff_temperature, henderson_g
+from .kinetic import (
+    enskog_frequency,
+    flow_cells,
+    haff_B,
+    haff_tau,
+    haff_temperature,
+    henderson_g,
+    local_temperature,
+    sonine_a2,
+    sonine_factor,
+)
 from .maxwell import (
     equipartition_kT,
     mb_mean_energy,
@@ -41,11 +55,18 @@ __all__ = [
     "scattering_angle",
     "displaced",
     "crater_size",
+    "displaced_count",
+    "crater_measures",
+    "observables",
     "henderson_g",
     "enskog_frequency",
     "haff_B",
     "haff_tau",
     "haff_temperature",
+    "sonine_a2",
+    "sonine_factor",
+    "flow_cells",
+    "local_temperature",
     "cooling_rates",
     "hcs_temperature_ratio",
 ]

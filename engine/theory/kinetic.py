@@ -65,6 +65,9 @@ import math
 
 import numpy as np
 
+#: side of the cells on which the local flow is taken out, in Enskog mean free paths
+FLOW_CELL_MFP = 6.5
+
 
 def henderson_g(phi):
     """Contact value of the hard-disk pair correlation, g(σ) = (1 − 7φ/16)/(1 − φ)²
@@ -83,11 +86,73 @@ def haff_B(xi, n, sigma, phi, m=1.0):
     return (1.0 - xi * xi) * n * sigma * henderson_g(phi) * math.sqrt(math.pi / m)
 
 
-def haff_tau(xi, n, sigma, phi, T0=1.0, m=1.0):
-    """Haff's time τ = 2/(B √T0), T(t) = T0/(1 + t/τ)²."""
-    return 2.0 / (haff_B(xi, n, sigma, phi, m) * math.sqrt(T0))
+def haff_tau(xi, n, sigma, phi, T0=1.0, m=1.0, sonine=False):
+    """Haff's time τ = 2/(B √T0), T(t) = T0/(1 + t/τ)²; with ``sonine`` the first Sonine
+    correction of the cooling rate, τ_S = τ/(1 + 3a₂/16) (:func:`sonine_factor`)."""
+    tau = 2.0 / (haff_B(xi, n, sigma, phi, m) * math.sqrt(T0))
+    return tau / float(sonine_factor(xi)) if sonine else tau
 
 
 def haff_temperature(t, T0, tau):
     """Haff's law T(t) = T0/(1 + t/τ)²."""
     return T0 / (1.0 + np.asarray(t, dtype=np.float64) / tau) ** 2
+
+
+def sonine_a2(xi, d=2):
+    """First non-trivial Sonine coefficient (kurtosis) of the homogeneous cooling state,
+    a₂ = 16 (1 − ξ)(1 − 2ξ²) / (9 + 24d − ξ(41 − 8d) + 30 ξ²(1 − ξ))
+    (T. P. C. van Noije & M. H. Ernst, Granular Matter 1, 57 (1998), eq. for a₂ in d
+    dimensions; d = 2: 16(1 − ξ)(1 − 2ξ²)/(57 − 25ξ + 30ξ²(1 − ξ)), e.g. a₂ = −0.0269 at
+    ξ = 0.9, −0.0219 at ξ = 0.8).  It vanishes at ξ = 1 and ξ = 1/√2."""
+    xi = np.asarray(xi, dtype=np.float64)
+    return (
+        16.0
+        * (1.0 - xi)
+        * (1.0 - 2.0 * xi * xi)
+        / (9.0 + 24.0 * d - xi * (41.0 - 8.0 * d) + 30.0 * xi * xi * (1.0 - xi))
+    )
+
+
+def sonine_factor(xi, d=2):
+    """The first Sonine correction of the cooling rate, ζ/ζ₀ = 1 + 3a₂/16 (van Noije & Ernst
+    1998; Brilliantov & Pöschel 2004, ch. 7): 0.9950 at ξ = 0.9, 0.9959 at ξ = 0.8."""
+    return 1.0 + 3.0 * sonine_a2(xi, d) / 16.0
+
+
+def flow_cells(n_disks, phi, box=1.0, cell_mfp=FLOW_CELL_MFP):
+    """Cells per side k of the grid on which the local flow is taken out: cells of side
+    ≈ ``cell_mfp`` mean free paths, k = max(1, round(L / (cell_mfp λ))), with the Enskog
+    mean free path λ = ⟨|v|⟩/ω = 1/(2√2 n σ g(σ)) of equal disks (σ = 2r, r² = φ L²/(πN))."""
+    n = n_disks / (box * box)
+    sigma = 2.0 * math.sqrt(phi * box * box / (math.pi * n_disks))
+    lam = 1.0 / (2.0 * math.sqrt(2.0) * n * sigma * float(henderson_g(phi)))
+    return max(1, int(round(box / (cell_mfp * lam))))
+
+
+def local_temperature(x, y, vx, vy, mass, box, cells):
+    """Temperature relative to the local flow on a ``cells`` × ``cells`` grid (module doc):
+    u_c = Σ m v / Σ m over the disks in cell c, and
+    T_loc = Σ_i ½ m_i |v_i − u_c(i)|² / Σ_c (n_c − 1)
+    (each cell's mean takes one disk's two degrees of freedom, so for independent Maxwellian
+    velocities T_loc is unbiased on any grid).  Returns (T_loc, flow energy Σ_c ½ M_c |u_c|²).
+    """
+    W, H = float(box[0]), float(box[1])
+    k = int(cells)
+    x = np.asarray(x, dtype=np.float64)
+    y = np.asarray(y, dtype=np.float64)
+    vx = np.asarray(vx, dtype=np.float64)
+    vy = np.asarray(vy, dtype=np.float64)
+    m = np.broadcast_to(np.asarray(mass, dtype=np.float64), x.shape)
+    ix = np.minimum((np.mod(x, W) / W * k).astype(np.int64), k - 1)
+    iy = np.minimum((np.mod(y, H) / H * k).astype(np.int64), k - 1)
+    c = ix * k + iy
+    M = np.bincount(c, m, k * k)
+    cnt = np.bincount(c, None, k * k)
+    safe = np.where(M > 0, M, 1.0)
+    ux = np.bincount(c, m * vx, k * k) / safe
+    uy = np.bincount(c, m * vy, k * k) / safe
+    e = 0.5 * m * ((vx - ux[c]) ** 2 + (vy - uy[c]) ** 2)
+    dof = float(np.sum(np.maximum(cnt - 1, 0)))
+    if dof <= 0:
+        raise ValueError("local_temperature needs a cell with at least two disks")
+    return float(e.sum() / dof), float(0.5 * np.sum(M * (ux * ux + uy * uy)))
