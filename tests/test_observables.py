@@ -149,3 +149,44 @@ def test_msd_diffusive_at_long_times():
     slope1 = (m[49] - m[24]) / (lag[49] - lag[24])
     slope2 = (m[99] - m[49]) / (lag[99] - lag[49])
     assert abs(slope2 / slope1 - 1.0) < 0.2
+
+
+def test_observe_command_writes_the_observables(tmp_path):
+    """``python -m engine observe`` on a periodic fluid at φ = 0.3: Z within 5 standard errors
+    of Henderson's, g = 0 inside contact, an MSD that grows; a bad sampling is refused with
+    exit status 2 and no file."""
+    import xarray as xr
+
+    from engine.cli import main as cli_main
+    from engine.state import write_state
+
+    st = _periodic_fluid(400, 0.3, 9, 5)
+    init = tmp_path / "fluid.nc"
+    write_state(init, st)
+    out = tmp_path / "obs.nc"
+    args = ["observe", "--init", str(init), "--out", str(out), "--until-time", "0.5"]
+    assert cli_main(args + ["--equilibrate", "10", "--samples", "101"]) == 0
+    ds = xr.load_dataset(out)
+    assert abs(float(ds.Z) - float(ds.Z_henderson)) < 5 * float(ds.Z_sem)
+    assert np.all(ds.g.values[ds.r.values < 0.98 * 2 * st.radius[0]] == 0)
+    assert np.all(np.diff(ds.msd.values) > 0)
+    bad = tmp_path / "bad.nc"
+    assert (
+        cli_main(
+            [
+                "observe",
+                "--init",
+                str(init),
+                "--out",
+                str(bad),
+                "--until-time",
+                "50",
+                "--samples",
+                "3",
+                "--segments",
+                "1",
+            ]
+        )
+        == 2
+    )
+    assert not bad.exists()

@@ -12,10 +12,10 @@ import sys
 
 from ..errors import InputError
 from ..io import check_writable
-from . import crater, merge, pack, run, scene, show, stability, worktime
+from . import crater, merge, observe, pack, run, scene, show, stability, worktime
 
 #: the subcommands, in the order of ``--help``
-COMMANDS = (run, pack, crater, scene, show, merge, worktime, stability)
+COMMANDS = (run, pack, crater, scene, show, merge, worktime, stability, observe)
 
 
 class _Parser(argparse.ArgumentParser):

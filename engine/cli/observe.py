@@ -44,12 +44,11 @@ def main(args) -> int:
 
     from .. import __version__, source_hash
     from ..errors import InputError
-    from ..io import check_writable, to_netcdf
+    from ..io import to_netcdf
     from ..simulate import run
     from ..state import read_state
     from ..theory import observables as obs
 
-    check_writable(args.out)
     st = read_state(args.init, check=False)
     if args.periodic:
         st = st.replace(boundary="periodic")
