@@ -33,12 +33,14 @@ PACKAGE = Path(__file__).resolve().parent
 
 def _caching():
     from numba.core import caching
+
     return caching
 
 
 @functools.cache
 def _hash() -> str:
     from . import source_hash
+
     return source_hash()
 
 

@@ -63,31 +63,35 @@ def var_attrs(q: Quantity, long_name: str, **extra) -> dict:
 
 _REFS = {
     "seed": "O. Lauten, Event-Driven Simulations of Particles in a Box, Department of "
-            "Physics, NTNU, Trondheim (the paper this project reproduces)",
+    "Physics, NTNU, Trondheim (the paper this project reproduces)",
     "engine": "M. N. Bannerman, S. Strobl, A. Formella and T. Poeschel, Stable algorithm for "
-              "event detection in event-driven particle dynamics, Comput. Part. Mech. 1, 191 "
-              "(2014); S. Luding and S. McNamara, How to handle the inelastic collapse of a "
-              "dissipative hard-sphere gas with the TC model, Granular Matter 1, 113 (1998); "
-              "S. McNamara and W. R. Young, Inelastic collapse in two dimensions, Phys. Rev. E "
-              "50, R28 (1994)",
+    "event detection in event-driven particle dynamics, Comput. Part. Mech. 1, 191 "
+    "(2014); S. Luding and S. McNamara, How to handle the inelastic collapse of a "
+    "dissipative hard-sphere gas with the TC model, Granular Matter 1, 113 (1998); "
+    "S. McNamara and W. R. Young, Inelastic collapse in two dimensions, Phys. Rev. E "
+    "50, R28 (1994)",
     "scattering": "L. D. Landau and E. M. Lifshitz, Mechanics, 3rd ed., sections 16-18 "
-                  "(two-body scattering)",
+    "(two-body scattering)",
     "maxwell": "2D Maxwell-Boltzmann speed distribution f(v) = (m v / kT) exp(-m v^2 / 2kT); "
-               "A. Kolmogorov, G. Ist. Ital. Attuari 4, 83 (1933) (KS distance)",
+    "A. Kolmogorov, G. Ist. Ital. Attuari 4, 83 (1933) (KS distance)",
     "haff": "P. K. Haff, Grain flow as a fluid-mechanical phenomenon, J. Fluid Mech. 134, 401 "
-            "(1983); D. Henderson, Mol. Phys. 30, 971 (1975) (2D equation of state)",
+    "(1983); D. Henderson, Mol. Phys. 30, 971 (1975) (2D equation of state)",
     "mixture": "V. Garzo and J. W. Dufty, Homogeneous cooling state for a granular mixture, "
-               "Phys. Rev. E 60, 5706 (1999)",
+    "Phys. Rev. E 60, 5706 (1999)",
     "packing": "J. Feder, Random sequential adsorption, J. Theor. Biol. 87, 237 (1980); "
-               "C. S. O'Hern, L. E. Silbert, A. J. Liu and S. R. Nagel, Phys. Rev. E 68, "
-               "011306 (2003); E. Bitzek, P. Koskinen, F. Gaehler, M. Moseler and P. Gumbsch, "
-               "Structural relaxation made simple, Phys. Rev. Lett. 97, 170201 (2006)",
+    "C. S. O'Hern, L. E. Silbert, A. J. Liu and S. R. Nagel, Phys. Rev. E 68, "
+    "011306 (2003); E. Bitzek, P. Koskinen, F. Gaehler, M. Moseler and P. Gumbsch, "
+    "Structural relaxation made simple, Phys. Rev. Lett. 97, 170201 (2006)",
 }
 
 #: the references of each scene's file (after the seed and the engine)
-SCENE_REFS = {"scattering": ("scattering",), "gas": ("maxwell", "packing"),
-              "mixture": ("maxwell", "packing"), "energy_decay": ("haff", "packing"),
-              "crater": ("packing",)}
+SCENE_REFS = {
+    "scattering": ("scattering",),
+    "gas": ("maxwell", "packing"),
+    "mixture": ("maxwell", "packing"),
+    "energy_decay": ("haff", "packing"),
+    "crater": ("packing",),
+}
 
 
 def references(*keys) -> str:
@@ -107,17 +111,16 @@ _command: str | None = None
 
 
 def set_command(argv) -> None:
-    """Record the command line (``hardisks ARGS``) that the history lines of this process
-    name; called by :func:`engine.cli.main` only."""
+    """Record the command line (``hardisks ARGS``) that history lines name until
+    ``set_command(None)``; called by :func:`engine.cli.main` only."""
     import shlex
 
     global _command
-    _command = "hardisks " + shlex.join(str(a) for a in argv)
+    _command = None if argv is None else "hardisks " + shlex.join(str(a) for a in argv)
 
 
 def now() -> str:
-    return _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds").replace(
-        "+00:00", "Z")
+    return _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds").replace("+00:00", "Z")
 
 
 def history_line(what: str) -> str:
@@ -140,8 +143,13 @@ def source() -> str:
 
 def global_attrs(title: str, what: str, refs=(), previous_history: str | None = None) -> dict:
     """``Conventions``, ``title``, ``source``, ``history`` and ``references`` of a file."""
-    return {"Conventions": CONVENTIONS, "title": title, "source": source(),
-            "history": history(what, previous_history), "references": references(*refs)}
+    return {
+        "Conventions": CONVENTIONS,
+        "title": title,
+        "source": source(),
+        "history": history(what, previous_history),
+        "references": references(*refs),
+    }
 
 
 def read_history(path) -> str:
@@ -156,6 +164,7 @@ def read_history(path) -> str:
 
 
 # ----------------------------------------------------------------------------- checks
+
 
 def problems(ds, parse_units=None) -> list[str]:
     """What keeps an :class:`xarray.Dataset` (read with ``decode_times=False``) from the
@@ -178,3 +187,42 @@ def problems(ds, parse_units=None) -> list[str]:
         if u is not None and parse_units is not None and not parse_units(str(u)):
             out.append(f"{name}: units {u!r} are not UDUNITS")
     return out
+
+
+# ------------------------------------------------------- attributes that become variables
+
+#: what the scenes' per-file attributes are, for a merge that turns those that differ
+#: between files into variables over the merge dimensions
+ATTRIBUTES = {
+    "wall_seconds": (SECONDS, "time in the event loops, compilation excluded"),
+    "compile_seconds": (SECONDS, "time compiling or loading the kernels"),
+    "events": (NUMBER, "events processed"),
+    "pp_collisions": (NUMBER, "pair collisions"),
+    "wall_collisions": (NUMBER, "wall collisions"),
+    "seed_used": (NUMBER, "seed of the member's random generators"),
+    "seed": (NUMBER, "base seed of the experiment"),
+    "member": (NUMBER, "ensemble member"),
+    "energy_error": (NUMBER, "largest |E_final / E_initial - 1| of the runs"),
+    "energy_fraction_final": (NUMBER, "E_final / E_initial"),
+    "time_final": (TIME, "time at the end of the run"),
+    "mean_collisions_final": (NUMBER, "pair collisions per disk at the end of the run"),
+    "samples_recorded": (NUMBER, "sample times recorded"),
+    "bed_radius": (LENGTH, "radius of the bed disks"),
+    "projectile_mass": (MASS, "projectile mass"),
+    "projectile_radius": (LENGTH, "projectile radius"),
+    "runs": (NUMBER, "engine runs"),
+    "frames_same_run": (NUMBER, "1: the frames are of the measured run"),
+    "stop_reason": (None, "why the run stopped"),
+    "created": (None, "when the file was made (UTC)"),
+    "git_commit": (None, "git commit of the engine that made the file"),
+    "bed_file": (None, "cached bed the run started from"),
+}
+
+
+def attribute_var_attrs(name: str, numeric: bool) -> dict:
+    """``units`` (numbers only) and ``long_name`` of a variable made from the attribute
+    ``name`` of each merged file."""
+    q, long_name = ATTRIBUTES.get(name, (NUMBER, f"{name} of each merged file (attribute)"))
+    if not numeric:
+        return {"long_name": long_name}
+    return var_attrs(q if q is not None else NUMBER, long_name)

@@ -56,10 +56,10 @@ class State:
         """E = Σ ½ m (vx² + vy²)."""
         return float(0.5 * np.sum(self.mass * (self.vx**2 + self.vy**2)))
 
-    def replace(self, **changes) -> "State":
+    def replace(self, **changes) -> State:
         return dataclasses.replace(self, **changes)
 
-    def copy(self) -> "State":
+    def copy(self) -> State:
         return dataclasses.replace(
             self,
             **{k: np.array(getattr(self, k), copy=True) for k in REQUIRED},
@@ -67,8 +67,20 @@ class State:
         )
 
 
-def make_state(x, y, vx, vy, radius, mass, species=None, box_width=1.0, box_height=1.0,
-               time=0.0, boundary="walls", check=True) -> State:
+def make_state(
+    x,
+    y,
+    vx,
+    vy,
+    radius,
+    mass,
+    species=None,
+    box_width=1.0,
+    box_height=1.0,
+    time=0.0,
+    boundary="walls",
+    check=True,
+) -> State:
     """Build a :class:`State` from array-likes (scalars broadcast) and validate it."""
     x = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
     n = x.shape[0]
@@ -92,14 +104,25 @@ def make_state(x, y, vx, vy, radius, mass, species=None, box_width=1.0, box_heig
             bad = ~np.isfinite(f) | (f != np.round(f)) | (np.abs(f) > 2**31 - 1)
             if bad.any():
                 i = int(np.flatnonzero(bad)[0])
-                raise InputError(f"variable 'species' is {f[i]} at disk {i}: every value "
-                                 f"must be a whole number")
+                raise InputError(
+                    f"variable 'species' is {f[i]} at disk {i}: every value must be a whole number"
+                )
         sp = np.ascontiguousarray(sp, dtype=np.int32).reshape(-1)
         if sp.shape[0] != n:
             raise InputError(f"variable 'species' has {sp.shape[0]} entries, 'x' has {n}")
-    st = State(x, arr(y, "y"), arr(vx, "vx"), arr(vy, "vy"), arr(radius, "radius"),
-               arr(mass, "mass"), sp, float(box_width), float(box_height), float(time),
-               str(boundary))
+    st = State(
+        x,
+        arr(y, "y"),
+        arr(vx, "vx"),
+        arr(vy, "vy"),
+        arr(radius, "radius"),
+        arr(mass, "mass"),
+        sp,
+        float(box_width),
+        float(box_height),
+        float(time),
+        str(boundary),
+    )
     if check:
         validate(st)
     return st
@@ -133,39 +156,51 @@ def validate(st: State) -> None:
     bad = (big > SPEED_MAX) | ((big > 0) & (big < SPEED_MIN))
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
-        raise InputError(f"speed of disk {i} is {big[i]:.3g}: nonzero speeds must lie in "
-                         f"[{SPEED_MIN:g}, {SPEED_MAX:g}] (their squares would over- or "
-                         f"underflow)")
+        raise InputError(
+            f"speed of disk {i} is {big[i]:.3g}: nonzero speeds must lie in "
+            f"[{SPEED_MIN:g}, {SPEED_MAX:g}] (their squares would over- or "
+            f"underflow)"
+        )
     if not math.isfinite(st.kinetic_energy()):
         raise InputError("the kinetic energy overflows: scale the masses or speeds down")
     W, H = st.box_width, st.box_height
     tol = WALL_TOL * max(W, H)
     if st.boundary == "walls":
-        out = ((st.x - st.radius < -tol) | (st.x + st.radius > W + tol)
-               | (st.y - st.radius < -tol) | (st.y + st.radius > H + tol))
+        out = (
+            (st.x - st.radius < -tol)
+            | (st.x + st.radius > W + tol)
+            | (st.y - st.radius < -tol)
+            | (st.y + st.radius > H + tol)
+        )
         if out.any():
             i = int(np.flatnonzero(out)[0])
-            raise InputError(f"disk {i} at ({st.x[i]:.6g}, {st.y[i]:.6g}) with radius "
-                             f"{st.radius[i]:.6g} is outside the {W:g} x {H:g} box")
+            raise InputError(
+                f"disk {i} at ({st.x[i]:.6g}, {st.y[i]:.6g}) with radius "
+                f"{st.radius[i]:.6g} is outside the {W:g} x {H:g} box"
+            )
     elif st.boundary == "periodic":
         out = (st.x < 0) | (st.x >= W) | (st.y < 0) | (st.y >= H)
         if out.any():
             i = int(np.flatnonzero(out)[0])
-            raise InputError(f"disk {i} at ({st.x[i]:.6g}, {st.y[i]:.6g}) is outside the "
-                             f"periodic box [0, {W:g}) x [0, {H:g})")
+            raise InputError(
+                f"disk {i} at ({st.x[i]:.6g}, {st.y[i]:.6g}) is outside the "
+                f"periodic box [0, {W:g}) x [0, {H:g})"
+            )
         if 2.0 * st.radius.max() * 2.0 > min(W, H):
-            raise InputError("periodic box too small: it must be wider than twice the largest "
-                             "contact distance")
+            raise InputError(
+                "periodic box too small: it must be wider than twice the largest contact distance"
+            )
     from .cells import first_overlap  # local: cells imports numba, state I/O should not need it
 
-    i, j, gap = first_overlap(st.x, st.y, st.radius, W, H, st.boundary == "periodic",
-                              OVERLAP_TOL)
+    i, j, gap = first_overlap(st.x, st.y, st.radius, W, H, st.boundary == "periodic", OVERLAP_TOL)
     if i >= 0:
-        raise InputError(f"disks {i} and {j} overlap (distance {gap:.3g} of their contact "
-                         f"distance short)")
+        raise InputError(
+            f"disks {i} and {j} overlap (distance {gap:.3g} of their contact distance short)"
+        )
 
 
 # ----------------------------------------------------------------------------- state file
+
 
 def read_state(path, check=True) -> State:
     """Read a state file; raise :class:`InputError` on a missing file or variable."""
@@ -198,11 +233,15 @@ def read_state(path, check=True) -> State:
     boundary = str(attrs.get("boundary", "periodic" if periodic else "walls"))
     if periodic and boundary != "periodic":
         raise InputError(f"{path}: attribute periodic=1 contradicts boundary={boundary!r}")
-    return make_state(**data, species=species,
-                      box_width=_attr_number(path, attrs, "box_width", 1.0),
-                      box_height=_attr_number(path, attrs, "box_height", 1.0),
-                      time=_attr_number(path, attrs, "time", 0.0), boundary=boundary,
-                      check=check)
+    return make_state(
+        **data,
+        species=species,
+        box_width=_attr_number(path, attrs, "box_width", 1.0),
+        box_height=_attr_number(path, attrs, "box_height", 1.0),
+        time=_attr_number(path, attrs, "time", 0.0),
+        boundary=boundary,
+        check=check,
+    )
 
 
 def _attr_number(path, attrs, name, default) -> float:
@@ -215,27 +254,61 @@ def _attr_number(path, attrs, name, default) -> float:
     return float(v.reshape(-1)[0])
 
 
-def write_state(path, st: State, extra_vars: dict | None = None, attrs: dict | None = None):
-    """Write ``st`` as a state file, atomically; ``extra_vars`` are per-disk arrays."""
+#: CF metadata of the state file's variables (engine.cf)
+def _var_meta():
+    from . import cf
+
+    return {
+        "x": cf.var_attrs(cf.LENGTH, "x position of the disk centre"),
+        "y": cf.var_attrs(cf.LENGTH, "y position of the disk centre"),
+        "vx": cf.var_attrs(cf.VELOCITY, "x velocity"),
+        "vy": cf.var_attrs(cf.VELOCITY, "y velocity"),
+        "radius": cf.var_attrs(cf.LENGTH, "disk radius"),
+        "mass": cf.var_attrs(cf.MASS, "disk mass"),
+        "species": cf.var_attrs(cf.NUMBER, "species of the disk"),
+        "collisions": cf.var_attrs(cf.NUMBER, "pair collisions of the disk in this run"),
+    }
+
+
+def write_state(
+    path,
+    st: State,
+    extra_vars: dict | None = None,
+    attrs: dict | None = None,
+    *,
+    title: str = "hard-disk state",
+    what: str = "engine.write_state",
+    previous_history: str | None = None,
+):
+    """Write ``st`` as a state file, atomically; ``extra_vars`` are per-disk arrays (or
+    ``(array, {"units": ..., "long_name": ...})``).  The file follows CF-1.8
+    (:mod:`engine.cf`): ``what`` made it (the command line when run by ``hardisks``), after
+    ``previous_history`` (that of the file it continues)."""
     import netCDF4
 
+    from . import cf
+
+    meta = _var_meta()
     with atomic_path(path) as tmp:
         with netCDF4.Dataset(tmp, "w", format="NETCDF4") as ds:
             ds.createDimension("particle", st.n)
-            units = {"x": "box length", "y": "box length", "vx": "box length / time unit",
-                     "vy": "box length / time unit", "radius": "box length",
-                     "mass": "mass unit"}
             for name in REQUIRED:
                 v = ds.createVariable(name, "f8", ("particle",))
                 v[:] = getattr(st, name)
-                v.units = units[name]
+                v.setncatts(meta[name])
             if st.species is not None:
                 v = ds.createVariable("species", "i4", ("particle",))
                 v[:] = st.species
+                v.setncatts(meta["species"])
             for name, arr in (extra_vars or {}).items():
+                arr, va = arr if isinstance(arr, tuple) else (arr, meta.get(name))
                 arr = np.asarray(arr)
                 v = ds.createVariable(name, arr.dtype.str[1:], ("particle",))
                 v[:] = arr
+                v.setncatts(va or cf.var_attrs(cf.NUMBER, name))
+            ds.setncatts(
+                cf.global_attrs(title, what, refs=("packing",), previous_history=previous_history)
+            )
             ds.box_width = float(st.box_width)
             ds.box_height = float(st.box_height)
             ds.time = float(st.time)

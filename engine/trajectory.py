@@ -69,8 +69,7 @@ def frame(state, *, step=0, types=None, typeid=None, pp_collisions=None, events=
         typeid = np.zeros(n, np.uint32) if state.species is None else state.species
     typeid = np.asarray(typeid, np.int64)
     if types is None:
-        types = ["A"] if state.species is None else \
-            [f"S{k}" for k in range(int(typeid.max()) + 1)]
+        types = ["A"] if state.species is None else [f"S{k}" for k in range(int(typeid.max()) + 1)]
     if typeid.min() < 0 or typeid.max() >= len(types):
         raise ValueError(f"type ids {typeid.min()}..{typeid.max()} do not fit the types {types}")
     f.particles.types = list(types)
@@ -109,8 +108,7 @@ class GSDWriter:
 
         with contextlib.ExitStack() as stack:
             tmp = stack.enter_context(atomic_path(self.path))
-            self._traj = stack.enter_context(gsd.hoomd.open(str(tmp), mode="w",
-                                                            precision="double"))
+            self._traj = stack.enter_context(gsd.hoomd.open(str(tmp), mode="w", precision="double"))
             self._stack = stack.pop_all()
         return self
 
@@ -124,8 +122,16 @@ class GSDWriter:
         if self.last_time is not None and float(state.time) == self.last_time:
             return
         step = events if events is not None else self.frames
-        self._traj.append(frame(state, step=step, types=self.types, typeid=self.typeid,
-                                pp_collisions=pp_collisions, events=events))
+        self._traj.append(
+            frame(
+                state,
+                step=step,
+                types=self.types,
+                typeid=self.typeid,
+                pp_collisions=pp_collisions,
+                events=events,
+            )
+        )
         self.frames += 1
         self.last_time = float(state.time)
 
@@ -170,8 +176,12 @@ def write_dataset_frames(ds, path) -> int:
     missing = [k for k in need if k not in ds.variables]
     if missing:
         from .errors import InputError
-        raise InputError("the scene file holds no frames with velocities (missing "
-                         + ", ".join(missing) + "): run the scene with frames")
+
+        raise InputError(
+            "the scene file holds no frames with velocities (missing "
+            + ", ".join(missing)
+            + "): run the scene with frames"
+        )
     radius = np.asarray(ds["radius"].values, np.float64)
     n = radius.size
     mass = np.asarray(ds["mass"].values, np.float64) if "mass" in ds else np.ones(n)
@@ -184,10 +194,18 @@ def write_dataset_frames(ds, path) -> int:
     ev = ds["frame_events"].values if "frame_events" in ds else None
     with GSDWriter(path, types=types, typeid=typeid) as w:
         for i, t in enumerate(np.asarray(ds["frame_time"].values, np.float64)):
-            st = State(np.asarray(ds.frame_x.values[i], np.float64),
-                       np.asarray(ds.frame_y.values[i], np.float64),
-                       np.asarray(ds.frame_vx.values[i], np.float64),
-                       np.asarray(ds.frame_vy.values[i], np.float64), radius, mass, None, W, H,
-                       float(t), boundary)
+            st = State(
+                np.asarray(ds.frame_x.values[i], np.float64),
+                np.asarray(ds.frame_y.values[i], np.float64),
+                np.asarray(ds.frame_vx.values[i], np.float64),
+                np.asarray(ds.frame_vy.values[i], np.float64),
+                radius,
+                mass,
+                None,
+                W,
+                H,
+                float(t),
+                boundary,
+            )
             w.append(st, events=None if ev is None else int(ev[i]))
         return w.frames

@@ -1,4 +1,6 @@
-"""Command line: ``python -m engine {run,pack,crater,scene,show,merge,worktime,stability} ...``.
+"""Command line: ``hardisks {run,pack,crater,scene,show,merge,worktime,stability} ...``.
+
+``hardisks`` is the installed command; ``python -m engine`` is the same program.
 
 One module per subcommand (``engine/cli/<name>.py``, each with ``register`` and ``main``);
 this file only wires them up and turns :class:`engine.errors.InputError` (and argparse's own
@@ -14,6 +16,8 @@ from ..errors import InputError
 from ..io import check_writable
 from . import crater, merge, observe, pack, run, scene, show, stability, worktime
 
+#: the command's one name, in its help and in the history of the files it writes
+PROG = "hardisks"
 #: the subcommands, in the order of ``--help``
 COMMANDS = (run, pack, crater, scene, show, merge, worktime, stability, observe)
 
@@ -27,7 +31,9 @@ class _Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     from .. import __version__
 
-    p = _Parser(prog="python -m engine", description="Event-driven hard-disk simulator")
+    p = _Parser(
+        prog=PROG, description="Event-driven hard-disk simulator (also run as 'python -m engine')"
+    )
     p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for command in COMMANDS:
@@ -36,8 +42,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    from .. import cf
+
     parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
+    cf.set_command(argv)  # the files this command writes name it in their history
     try:
         # every output path is checked before any work, so a bad one costs nothing
         for name in ("out", "out_md", "out_nc", "out_png", "trajectory"):
@@ -51,3 +61,5 @@ def main(argv=None) -> int:
         # SIGINT, or SIGTERM/SIGHUP during a write (engine.io.Interrupted): no partial file
         sys.stderr.write("interrupted: no output written\n")
         return 128 + getattr(exc, "signum", 2)
+    finally:
+        cf.set_command(None)

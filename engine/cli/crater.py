@@ -69,15 +69,30 @@ def register(subparsers) -> None:
     c.add_argument("--bed", default=None, metavar="BED.nc", help="bed state file")
     c.add_argument("--n", type=int, default=None, help="bed from the cache: number of disks")
     c.add_argument("--seed", type=int, default=0, help="bed from the cache: seed")
-    c.add_argument("--cache-root", default=DEFAULT_ROOT, metavar="DIR")
+    c.add_argument(
+        "--cache-root",
+        default=DEFAULT_ROOT,
+        metavar="DIR",
+        help=f"folder of the cached beds (default {DEFAULT_ROOT})",
+    )
     c.add_argument("--mass", type=float, required=True, help="projectile mass M")
     g = c.add_mutually_exclusive_group(required=True)
     g.add_argument("--radius-ratio", type=float, default=None, help="R / r (bed radius)")
     g.add_argument("--radius", type=float, default=None, help="projectile radius R")
     c.add_argument("--v0", type=float, required=True, help="projectile speed (moving down)")
     c.add_argument(
-        "--position", type=floats(2, "--position"), default=CRATER_POSITION, metavar="X,Y"
+        "--position",
+        type=floats(2, "--position"),
+        default=CRATER_POSITION,
+        metavar="X,Y",
+        help="projectile centre (default " + ",".join(f"{v:g}" for v in CRATER_POSITION) + ")",
     )
-    c.add_argument("--time-budget", type=float, default=DEFAULT_TIME_BUDGET, metavar="SECONDS")
-    c.add_argument("--out", required=True, metavar="FILE.nc")
+    c.add_argument(
+        "--time-budget",
+        type=float,
+        default=DEFAULT_TIME_BUDGET,
+        metavar="SECONDS",
+        help="give up making the bed after this many seconds",
+    )
+    c.add_argument("--out", required=True, metavar="FILE.nc", help="state file to write")
     c.set_defaults(func=main)

@@ -23,8 +23,8 @@ def register(subparsers) -> None:
         description="Merge scene files into one: along member (default) "
         "or along the parameters named by --dims (see engine/scenes/merge.py).",
     )
-    m.add_argument("inputs", nargs="+", metavar="IN.nc")
-    m.add_argument("--out", required=True, metavar="OUT.nc")
+    m.add_argument("inputs", nargs="+", metavar="IN.nc", help="scene files to merge")
+    m.add_argument("--out", required=True, metavar="OUT.nc", help="merged file to write")
     m.add_argument(
         "--dims",
         default=None,

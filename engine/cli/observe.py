@@ -33,7 +33,7 @@ def register(sub):
     p.add_argument("--periodic", action="store_true", help="periodic box (overrides the file)")
     p.add_argument("--equilibrate", type=_float, default=0.0, help="collisions per disk first")
     p.add_argument("--segments", type=_count, default=20, help="intervals for the error bar")
-    p.add_argument("--g-bins", type=_count, default=100)
+    p.add_argument("--g-bins", type=_count, default=100, help="bins of g(r) (default 100)")
     p.add_argument("--g-rmax", type=_float, default=None, help="default: 5 mean diameters")
     p.add_argument("--max-lag", type=_count, default=None, help="MSD lags (default: all)")
     p.set_defaults(func=main)

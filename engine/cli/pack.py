@@ -71,8 +71,14 @@ def register(subparsers) -> None:
         metavar="XA,XB,YC,YD",
         help="region to fill (default: the whole box)",
     )
-    p.add_argument("--box", type=floats(2, "--box"), default=(1.0, 1.0), metavar="W,H")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--box",
+        type=floats(2, "--box"),
+        default=(1.0, 1.0),
+        metavar="W,H",
+        help="box width and height (default 1,1)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument(
         "--method",
         choices=METHODS,
@@ -81,19 +87,31 @@ def register(subparsers) -> None:
         f"(rsa up to {AUTO_RSA_PHI_MAX})",
     )
     p.add_argument("--size-ratio", type=float, default=1.0, help="large/small radius")
-    p.add_argument("--fraction-large", type=float, default=0.5)
+    p.add_argument(
+        "--fraction-large", type=float, default=0.5, help="fraction of large disks (default 0.5)"
+    )
     p.add_argument("--mass", type=float, default=1.0, help="mass of the light disks")
     p.add_argument("--mass-ratio", type=float, default=1.0, help="heavy/light mass")
-    p.add_argument("--fraction-heavy", type=float, default=0.5)
+    p.add_argument(
+        "--fraction-heavy", type=float, default=0.5, help="fraction of heavy disks (default 0.5)"
+    )
     p.add_argument(
         "--assign",
         choices=ASSIGNS,
         default="random",
         help="which disks are large/heavy: a random set or evenly spread in index",
     )
-    p.add_argument("--velocities", choices=VELOCITIES, default="rest")
+    p.add_argument(
+        "--velocities", choices=VELOCITIES, default="rest", help="initial velocities (default rest)"
+    )
     p.add_argument("--v0", type=float, default=1.0, help="speed for --velocities speed")
     p.add_argument("--kT", type=float, default=1.0, help="temperature for --velocities maxwell")
-    p.add_argument("--time-budget", type=float, default=DEFAULT_TIME_BUDGET, metavar="SECONDS")
-    p.add_argument("--out", required=True, metavar="FILE.nc")
+    p.add_argument(
+        "--time-budget",
+        type=float,
+        default=DEFAULT_TIME_BUDGET,
+        metavar="SECONDS",
+        help=f"give up after this many seconds (default {DEFAULT_TIME_BUDGET:g})",
+    )
+    p.add_argument("--out", required=True, metavar="FILE.nc", help="state file to write")
     p.set_defaults(func=main)

@@ -1,4 +1,4 @@
-"""``python -m engine show``: what made a scene file and its key results."""
+"""``hardisks show``: what made a file and what it holds (state, scene, merged, report)."""
 
 from __future__ import annotations
 
@@ -13,8 +13,10 @@ def main(args) -> int:
 def register(subparsers) -> None:
     s = subparsers.add_parser(
         "show",
-        help="summarise a scene file",
-        description="Print what made a scene file and its key results.",
+        help="summarise any netCDF file the project writes",
+        description="Print what made a file (its history and provenance) and its key "
+        "contents: state files (packings, crater starts, run outputs), scene files, merged "
+        "files and the reports' datasets.",
     )
-    s.add_argument("file", metavar="FILE.nc")
+    s.add_argument("file", metavar="FILE.nc", help="a state, scene, merged or report file")
     s.set_defaults(func=main)

@@ -34,6 +34,7 @@ import time as _time
 
 import numpy as np
 
+from .. import cf
 from ..io import to_netcdf, write_text
 from .stability_cases import CASES, Record
 from .tables import cell, fmt
@@ -86,6 +87,22 @@ def write_markdown(records, path) -> None:
     write_text(path, text)
 
 
+#: units and long names of the dataset's variables (engine.cf)
+_META = {
+    "case": (None, "name of the case"),
+    "checks": (None, "what the case checks"),
+    "worst": (cf.NUMBER, "worst measured violation (of the quantity named in metric)"),
+    "threshold": (cf.NUMBER, "largest value of worst that passes"),
+    "metric": (None, "the quantity whose violation is worst"),
+    "events": (cf.NUMBER, "events of the case's runs"),
+    "pp_collisions": (cf.NUMBER, "pair collisions of the case's runs"),
+    "wall_seconds": (cf.SECONDS, "time of the case's runs"),
+    "passed": (cf.NUMBER, "1 passed, 0 failed"),
+    "stop_reason": (None, "why the case's runs stopped"),
+    "details": (None, "every measured quantity with its threshold"),
+}
+
+
 def to_dataset(records):
     import xarray as xr
 
@@ -104,10 +121,12 @@ def to_dataset(records):
             arr = np.array(v, dtype=object)
         data[k] = ("case", arr)
     ds = xr.Dataset(data, coords={"case": np.array(cols["name"], dtype=object)})
-    ds["passed"].attrs["meaning"] = "1 passed, 0 failed"
-    ds["worst"].attrs["meaning"] = "worst measured violation (of the quantity named in metric)"
-    ds["threshold"].attrs["meaning"] = "largest value of worst that passes"
-    ds.attrs["title"] = "engine stability suite"
+    for k, (q, long_name) in _META.items():
+        ds[k].attrs = cf.var_attrs(q, long_name) if q is not None else {"long_name": long_name}
+    ds["passed"].attrs.update(flag_values=np.array([0, 1], np.int8), flag_meanings="failed passed")
+    ds.attrs.update(
+        cf.global_attrs("engine stability suite", "engine.reports.stability", refs=("scattering",))
+    )
     ds.attrs["cases_passed"] = int(sum(r.passed for r in records))
     ds.attrs["cases"] = len(records)
     return ds

@@ -20,7 +20,8 @@ gas                KS distance of the speeds to the 2D     2D Maxwell–Boltzman
 mixture            KS distance of each species;            Maxwell–Boltzmann;          K; M
                    |⟨E⟩_light/⟨E⟩_heavy − 1|               equipartition
 energy             |E/E0 − 1| at ξ = 1                     conservation                collisions
-haff               max_t |T/T_Haff − 1| (ensemble mean)    Haff's law, Enskog τ        N; φ
+haff               |T/T_Haff − 1| at t_few τ, T = E/N and    Haff's law, Enskog τ and    N; φ
+                   relative to the local flow              its Sonine correction
 hcs                |γ/γ_GD − 1|, γ = T_heavy/T_light       Garzó–Dufty, Maxwellian     N
 crater             standard error of the crater size;      its own ensemble; its       M; t_c
                    |size(t_c) − size(t_c,ref)|             t_c → 0 value
@@ -72,14 +73,18 @@ import time as _time
 
 import numpy as np
 
-from ..scenes.provenance import U_TIME, member_seed, var
+from .. import cf
+from ..scenes.provenance import U_TIME, member_seed, meta, var
 from ..theory import (
     KS_MEAN,
     enskog_frequency,
+    flow_cells,
     haff_tau,
     haff_temperature,
     hcs_temperature_ratio,
     ks_uniform,
+    local_temperature,
+    sonine_a2,
 )
 from .tables import cell, fmt
 
@@ -106,8 +111,10 @@ FULL = {
     "energy": {"n": 1000, "phi": 0.2, "mass_ratio": 4.0, "collisions": [1e3, 1e4, 1e5, 1e6, 1e7]},
     "haff": {
         "xi": [0.9, 0.8],
-        "N": [100, 300, 1000, 3000, 10000],
-        "members": 8,
+        "N": [300, 600, 1000, 2000, 8000],
+        "members": 16,
+        "disks": 150000,
+        "flow_cell_mfp": 6.5,
         "phi": 0.1,
         "t_max": 10.0,
         "t_few": 3.0,
@@ -143,8 +150,9 @@ QUICK = {
     "mixture": {"members": 4, "K": [0.5, 2, 5, 20], "ensemble": [1, 2, 4]},
     "energy": {"n": 300, "collisions": [1e3, 1e4, 1e5, 1e6]},
     "haff": {
-        "N": [100, 300, 1000],
+        "N": [300, 1000],
         "members": 4,
+        "disks": 2000,
         "t_max": 5.0,
         "samples": 26,
         "phi_scan": [0.05, 0.2],
@@ -191,7 +199,7 @@ class _Clock:
 
 
 def _coord(dim, data, units, long_name):
-    return (dim, np.asarray(data), {"units": units, "long_name": long_name})
+    return (dim, np.asarray(data), meta(units, long_name))
 
 
 def _zero_momentum_scale(st, T0=1.0):
@@ -602,22 +610,31 @@ def _cooling_start(N, phi, seed_used, clock, equilibrate, mass_ratio=1.0):
     return _zero_momentum_scale(st, 1.0)
 
 
-def _haff_point(xi, N, phi, M, ttau, equilibrate, seed, index, clock, reasons):
-    """``M`` cooling runs of N equal disks at φ and ξ sampled at t/τ = ``ttau``; returns the
-    array (M, t) of T(t)/T_Haff(t), τ, the TC contact time and the mean final K."""
+def _haff_point(xi, N, phi, M, ttau, equilibrate, seed, index, clock, reasons, cells):
+    """``M`` cooling runs of N equal disks at φ and ξ sampled at t/τ = ``ttau`` (τ Enskog's,
+    without the Sonine correction).  Returns a dict: ``E`` and ``local`` (M, t) arrays of
+    T(t)/T_Haff(t) with T = E/N and T relative to the local flow on a ``cells`` × ``cells``
+    grid (engine.theory.kinetic.local_temperature), ``flow`` (M, t) the flow energy over E,
+    τ, the Sonine τ, the TC contact time and the mean final K."""
     r = math.sqrt(phi / (math.pi * N))
     sigma, n = 2.0 * r, float(N)
     tau = haff_tau(xi, n, sigma, phi, 1.0, 1.0)
+    tau_s = haff_tau(xi, n, sigma, phi, 1.0, 1.0, sonine=True)
     tc = 1e-6 / float(enskog_frequency(n, sigma, phi, 1.0))
     times = ttau * tau
-    T = np.full((M, ttau.size), np.nan)
+    TE, TL, FL = (np.full((M, ttau.size), np.nan) for _ in range(3))
     Kf = np.full(M, np.nan)
     for k in range(M):
         st = _cooling_start(N, phi, member_seed(seed, 1000 * index + k), clock, equilibrate)
         idx = [0]
 
         def on_sample(t, s, c, k=k, idx=idx):
-            T[k, idx[0]] = s.kinetic_energy() / N
+            e = s.kinetic_energy()
+            TE[k, idx[0]] = e / N
+            TL[k, idx[0]], ef = local_temperature(
+                s.x, s.y, s.vx, s.vy, s.mass, (s.box_width, s.box_height), cells
+            )
+            FL[k, idx[0]] = ef / e
             idx[0] += 1
 
         res = clock.run(
@@ -625,7 +642,16 @@ def _haff_point(xi, N, phi, M, ttau, equilibrate, seed, index, clock, reasons):
         )
         reasons.add(res.stop_reason)
         Kf[k] = 2.0 * res.pp_collisions / N
-    return T / haff_temperature(times, 1.0, tau)[None, :], tau, tc, float(np.nanmean(Kf))
+    h = haff_temperature(times, 1.0, tau)[None, :]
+    return {
+        "E": TE / h,
+        "local": TL / h,
+        "flow": FL,
+        "tau": tau,
+        "tau_sonine": tau_s,
+        "tc": tc,
+        "K": float(np.nanmean(Kf)),
+    }
 
 
 def _sem(q):
@@ -633,81 +659,141 @@ def _sem(q):
     return np.nanstd(q, axis=0, ddof=1) / math.sqrt(M) if M > 1 else np.full(q.shape[1:], np.nan)
 
 
+def _members(sz, N):
+    """Members at N: at least ``members``, else ``disks`` // N (a fixed number of disks per
+    point, so the standard error is about the same at every N)."""
+    return max(int(sz["members"]), int(sz["disks"]) // int(N))
+
+
 def exp_haff(sz, seed):
-    """Homogeneous cooling of equal disks in a periodic box against Haff's law (module doc):
-    for each ξ and N, ``members`` runs; ⟨T⟩(t)/T_Haff(t) on t/τ ∈ [0, t_max].  Then a scan
-    of the area fraction (``phi_scan`` at ``phi_scan_N`` disks, ξ = ``phi_scan_xi``, t ≤ t_few
-    τ), which separates what Enskog's theory leaves out at finite density from the rest."""
+    """Homogeneous cooling of equal disks in a periodic box against Haff's law (module doc of
+    :mod:`engine.theory.kinetic`): for each ξ and N, ``members`` runs or ``disks`` // N if
+    more; ⟨T⟩(t)/T_Haff(t) on t/τ ∈ [0, t_max] for T = E/N and for T relative to the local
+    flow (cells of ``flow_cell_mfp`` mean free paths), against τ without and with the first
+    Sonine correction.  Then a scan of the area fraction (``phi_scan`` at ``phi_scan_N``
+    disks, ξ = ``phi_scan_xi``, t ≤ t_few τ) and the elastic control of the collision
+    frequency."""
     xis = [float(v) for v in sz["xi"]]
     Ns = [int(v) for v in sz["N"]]
-    M = int(sz["members"])
     phi = float(sz["phi"])
     eq = float(sz["equilibrate"])
+    cmfp = float(sz["flow_cell_mfp"])
     ttau = np.linspace(0.0, float(sz["t_max"]), int(sz["samples"]))
     few = ttau <= float(sz["t_few"]) + 1e-12
+    i_few = int(np.nonzero(few)[0][-1])
+    tf = float(ttau[i_few])
     shape = (len(xis), len(Ns))
-    ratio = np.full(shape + (ttau.size,), np.nan)
-    ratio_sem = np.full(shape + (ttau.size,), np.nan)
-    dev_few, dev_all, noise, wall, taus, tcs, kend = (np.full(shape, np.nan) for _ in range(7))
+    ratio, ratio_sem, ratio_l, ratio_l_sem = (np.full(shape + (ttau.size,), np.nan) for _ in "1234")
+    dev_few, dev_all, noise, wall, taus, taus_s, tcs, kend = (
+        np.full(shape, np.nan) for _ in range(8)
+    )
+    at = {k: np.full(shape, np.nan) for k in ("E", "local", "E_s", "local_s", "flow")}
+    at_sem = {k: np.full(shape, np.nan) for k in at}
+    members = np.array([_members(sz, N) for N in Ns])
+    cells = np.array([flow_cells(N, phi, 1.0, cmfp) for N in Ns])
     reasons = set()
     clock = _Clock()
     rows = []
     for a, xi in enumerate(xis):
         for b, N in enumerate(Ns):
             s0 = clock.seconds
-            q, taus[a, b], tcs[a, b], kend[a, b] = _haff_point(
-                xi, N, phi, M, ttau, eq, seed, b, clock, reasons
+            pt = _haff_point(
+                xi, N, phi, int(members[b]), ttau, eq, seed, b, clock, reasons, int(cells[b])
             )
             wall[a, b] = clock.seconds - s0
-            ratio[a, b] = np.nanmean(q, axis=0)
-            ratio_sem[a, b] = _sem(q)
+            taus[a, b], taus_s[a, b], tcs[a, b], kend[a, b] = (
+                pt["tau"],
+                pt["tau_sonine"],
+                pt["tc"],
+                pt["K"],
+            )
+            q, ql = pt["E"], pt["local"]
+            ratio[a, b], ratio_sem[a, b] = np.nanmean(q, axis=0), _sem(q)
+            ratio_l[a, b], ratio_l_sem[a, b] = np.nanmean(ql, axis=0), _sem(ql)
             d = np.abs(ratio[a, b] - 1.0)
             dev_few[a, b] = np.nanmax(d[few])
             dev_all[a, b] = np.nanmax(d)
             noise[a, b] = np.nanmax(ratio_sem[a, b])
-            rows.append(
-                _row(
-                    f"haff xi={xi:g}",
-                    "N",
-                    N,
-                    f"max |T/T_Haff - 1|, t <= {float(sz['t_few']):g} tau",
-                    dev_few[a, b],
-                    wall[a, b],
-                    np.nanmax(ratio_sem[a, b][few]),
-                )
+            # T_Haff(t; τ) / T_Haff(t; τ_Sonine) turns a ratio against τ into one against τ_S
+            t_abs = tf * pt["tau"]
+            conv = float(
+                haff_temperature(t_abs, 1.0, pt["tau"])
+                / haff_temperature(t_abs, 1.0, pt["tau_sonine"])
             )
+            for key, arr in (
+                ("E", q[:, i_few]),
+                ("local", ql[:, i_few]),
+                ("E_s", q[:, i_few] * conv),
+                ("local_s", ql[:, i_few] * conv),
+                ("flow", pt["flow"][:, i_few]),
+            ):
+                at[key][a, b] = np.nanmean(arr)
+                at_sem[key][a, b] = _sem(arr[:, None])[0]
+            lab = f"haff xi={xi:g}"
+            for key, what in (
+                ("E", "E/N, Enskog tau"),
+                ("local", f"local flow removed ({cells[b]}x{cells[b]}), Enskog tau"),
+                ("E_s", "E/N, Sonine tau"),
+                ("local_s", f"local flow removed ({cells[b]}x{cells[b]}), Sonine tau"),
+            ):
+                rows.append(
+                    _row(
+                        lab,
+                        "N",
+                        N,
+                        f"|T/T_Haff - 1| at t = {tf:g} tau, {what}",
+                        abs(at[key][a, b] - 1.0),
+                        wall[a, b],
+                        at_sem[key][a, b],
+                    )
+                )
             rows.append(
                 _row(
-                    f"haff xi={xi:g}",
+                    lab,
                     "N",
                     N,
-                    f"max |T/T_Haff - 1|, t <= {float(sz['t_max']):g} tau",
+                    f"max |T/T_Haff - 1|, t <= {float(sz['t_max']):g} tau, E/N, Enskog tau",
                     dev_all[a, b],
                     wall[a, b],
                     noise[a, b],
                 )
             )
     phis = [float(v) for v in sz["phi_scan"]]
-    xs, Nsc, Ms = float(sz["phi_scan_xi"]), int(sz["phi_scan_N"]), int(sz["phi_scan_members"])
+    xs, Nsc = float(sz["phi_scan_xi"]), int(sz["phi_scan_N"])
+    Ms = max(int(sz["phi_scan_members"]), int(sz["disks"]) // Nsc)
     tt = ttau[few]
-    ps_dev, ps_sem, ps_wall, ps_omega, ps_omega_sem = (np.full(len(phis), np.nan) for _ in range(5))
+    ps = {
+        k: np.full(len(phis), np.nan)
+        for k in ("dev", "sem", "wall", "omega", "omega_sem", "few_E_s", "few_local_s")
+    }
+    ps_sem = {k: np.full(len(phis), np.nan) for k in ("few_E_s", "few_local_s")}
     ps_ratio = np.full((len(phis), tt.size), np.nan)
+    ps_ratio_l = np.full((len(phis), tt.size), np.nan)
+    ps_cells = np.array([flow_cells(Nsc, ph, 1.0, cmfp) for ph in phis])
     for c, ph in enumerate(phis):
         s0 = clock.seconds
-        q, _, _, _ = _haff_point(xs, Nsc, ph, Ms, tt, eq, seed, 100 + c, clock, reasons)
-        ps_wall[c] = clock.seconds - s0
-        ps_ratio[c] = np.nanmean(q, axis=0)
-        ps_dev[c] = np.nanmax(np.abs(ps_ratio[c] - 1.0))
-        ps_sem[c] = np.nanmax(_sem(q))
+        pt = _haff_point(xs, Nsc, ph, Ms, tt, eq, seed, 100 + c, clock, reasons, int(ps_cells[c]))
+        ps["wall"][c] = clock.seconds - s0
+        ps_ratio[c] = np.nanmean(pt["E"], axis=0)
+        ps_ratio_l[c] = np.nanmean(pt["local"], axis=0)
+        ps["dev"][c] = np.nanmax(np.abs(ps_ratio[c] - 1.0))
+        ps["sem"][c] = np.nanmax(_sem(pt["E"]))
+        t_abs = tt[-1] * pt["tau"]
+        conv = float(
+            haff_temperature(t_abs, 1.0, pt["tau"]) / haff_temperature(t_abs, 1.0, pt["tau_sonine"])
+        )
+        for key, arr in (("few_E_s", pt["E"][:, -1]), ("few_local_s", pt["local"][:, -1])):
+            ps[key][c] = np.nanmean(arr * conv)
+            ps_sem[key][c] = _sem((arr * conv)[:, None])[0]
         rows.append(
             _row(
                 f"haff xi={xs:g}, N={Nsc}",
                 "phi",
                 ph,
-                f"max |T/T_Haff - 1|, t <= {float(sz['t_few']):g} tau",
-                ps_dev[c],
-                ps_wall[c],
-                ps_sem[c],
+                f"|T/T_Haff - 1| at t = {tt[-1]:g} tau, local flow removed, Sonine tau",
+                abs(ps["few_local_s"][c] - 1.0),
+                ps["wall"][c],
+                ps_sem["few_local_s"][c],
             )
         )
         # control: the elastic collision frequency of the same starts against Enskog's ω
@@ -715,43 +801,58 @@ def exp_haff(sz, seed):
         om = float(enskog_frequency(float(Nsc), 2.0 * r, ph, 1.0))
         rates = []
         s0 = clock.seconds
-        for k in range(Ms):
+        for k in range(int(sz["phi_scan_members"])):
             st = _cooling_start(Nsc, ph, member_seed(seed, 1000 * (100 + c) + k), clock, eq)
             res = clock.run(st, until_mean_collisions=float(sz["omega_collisions"]))
             rates.append(2.0 * res.pp_collisions / Nsc / res.state.time / om)
-        ps_omega[c] = float(np.mean(rates))
-        ps_omega_sem[c] = float(np.std(rates, ddof=1) / math.sqrt(Ms)) if Ms > 1 else np.nan
+        ps["omega"][c] = float(np.mean(rates))
+        ps["omega_sem"][c] = (
+            float(np.std(rates, ddof=1) / math.sqrt(len(rates))) if len(rates) > 1 else np.nan
+        )
         rows.append(
             _row(
                 f"haff xi=1 control, N={Nsc}",
                 "phi",
                 ph,
                 "|omega/omega_Enskog - 1| (elastic collision frequency)",
-                abs(ps_omega[c] - 1.0),
+                abs(ps["omega"][c] - 1.0),
                 clock.seconds - s0,
-                ps_omega_sem[c],
+                ps["omega_sem"][c],
             )
         )
     E = "haff"
     dims2 = ("haff_xi", "haff_N")
     dims3 = dims2 + ("haff_t",)
+    ttl = f"t = {tf:g} tau"
     data = {
-        "haff_T_ratio": var(dims3, ratio, "1", "ensemble mean of T(t)/T_Haff(t)", experiment=E),
+        "haff_T_ratio": var(
+            dims3, ratio, "1", "ensemble mean of T(t)/T_Haff(t), T = E/N, Enskog tau", experiment=E
+        ),
         "haff_T_ratio_sem": var(
             dims3, ratio_sem, "1", "standard error of T(t)/T_Haff(t) over members", experiment=E
+        ),
+        "haff_T_ratio_local": var(
+            dims3,
+            ratio_l,
+            "1",
+            "ensemble mean of T_local(t)/T_Haff(t), T_local relative to the local flow",
+            experiment=E,
+        ),
+        "haff_T_ratio_local_sem": var(
+            dims3, ratio_l_sem, "1", "standard error of T_local/T_Haff", experiment=E
         ),
         "haff_deviation_few": var(
             dims2,
             dev_few,
             "1",
-            f"max over t <= {float(sz['t_few']):g} tau of |<T>/T_Haff - 1|",
+            f"max over t <= {float(sz['t_few']):g} tau of |<T>/T_Haff - 1| (E/N, Enskog tau)",
             experiment=E,
         ),
         "haff_deviation_all": var(
             dims2,
             dev_all,
             "1",
-            f"max over t <= {float(sz['t_max']):g} tau of |<T>/T_Haff - 1|",
+            f"max over t <= {float(sz['t_max']):g} tau of |<T>/T_Haff - 1| (E/N, Enskog tau)",
             experiment=E,
         ),
         "haff_noise": var(
@@ -761,7 +862,14 @@ def exp_haff(sz, seed):
             dims2, wall, "s", "wall seconds of the members (equilibration included)", experiment=E
         ),
         "haff_tau": var(
-            dims2, taus, U_TIME, "Haff time tau = 2/(B sqrt(T0)), T0 = 1", experiment=E
+            dims2, taus, U_TIME, "Haff time tau = 2/(B sqrt(T0)), T0 = 1 (Enskog)", experiment=E
+        ),
+        "haff_tau_sonine": var(
+            dims2,
+            taus_s,
+            U_TIME,
+            "Haff time with the first Sonine correction, tau/(1 + 3 a2/16)",
+            experiment=E,
         ),
         "haff_tc": var(
             dims2,
@@ -773,19 +881,41 @@ def exp_haff(sz, seed):
         "haff_mean_collisions_final": var(
             dims2, kend, "1", "pair collisions per disk at the end", experiment=E
         ),
+        "haff_members": var("haff_N", members, "1", "ensemble members at each N", experiment=E),
+        "haff_flow_cells": var(
+            "haff_N", cells, "1", "cells per side of the local-flow grid", experiment=E
+        ),
     }
+    for key, what in (
+        ("E", "T/T_Haff, T = E/N, Enskog tau"),
+        ("local", "T_local/T_Haff, Enskog tau"),
+        ("E_s", "T/T_Haff, T = E/N, Sonine tau"),
+        ("local_s", "T_local/T_Haff, Sonine tau"),
+        ("flow", "flow energy over E (cell-averaged velocities)"),
+    ):
+        data[f"haff_few_{key}"] = var(dims2, at[key], "1", f"{what} at {ttl}", experiment=E)
+        data[f"haff_few_{key}_sem"] = var(
+            dims2, at_sem[key], "1", "standard error of it over members", experiment=E
+        )
     data.update(
         {
             "haff_phi_scan_T_ratio": var(
                 ("haff_phi", "haff_t_few"),
                 ps_ratio,
                 "1",
-                f"ensemble mean of T/T_Haff at N = {Nsc}, xi = {xs:g}",
+                f"ensemble mean of T/T_Haff at N = {Nsc}, xi = {xs:g} (E/N, Enskog tau)",
+                experiment=E,
+            ),
+            "haff_phi_scan_T_ratio_local": var(
+                ("haff_phi", "haff_t_few"),
+                ps_ratio_l,
+                "1",
+                f"ensemble mean of T_local/T_Haff at N = {Nsc}, xi = {xs:g} (Enskog tau)",
                 experiment=E,
             ),
             "haff_phi_scan_deviation": var(
                 "haff_phi",
-                ps_dev,
+                ps["dev"],
                 "1",
                 f"max over t <= {float(sz['t_few']):g} tau of "
                 f"|<T>/T_Haff - 1| at N = {Nsc}, xi = {xs:g}",
@@ -793,24 +923,43 @@ def exp_haff(sz, seed):
             ),
             "haff_phi_scan_noise": var(
                 "haff_phi",
-                ps_sem,
+                ps["sem"],
                 "1",
                 "max over t of the standard error of <T>/T_Haff",
                 experiment=E,
             ),
+            "haff_phi_scan_few_E_s": var(
+                "haff_phi", ps["few_E_s"], "1", f"T/T_Haff at {ttl}, E/N, Sonine tau", experiment=E
+            ),
+            "haff_phi_scan_few_E_s_sem": var(
+                "haff_phi", ps_sem["few_E_s"], "1", "standard error of it", experiment=E
+            ),
+            "haff_phi_scan_few_local_s": var(
+                "haff_phi",
+                ps["few_local_s"],
+                "1",
+                f"T_local/T_Haff at {ttl}, Sonine tau",
+                experiment=E,
+            ),
+            "haff_phi_scan_few_local_s_sem": var(
+                "haff_phi", ps_sem["few_local_s"], "1", "standard error of it", experiment=E
+            ),
+            "haff_phi_scan_flow_cells": var(
+                "haff_phi", ps_cells, "1", "cells per side of the local-flow grid", experiment=E
+            ),
             "haff_phi_scan_wall_seconds": var(
-                "haff_phi", ps_wall, "s", "wall seconds of the members", experiment=E
+                "haff_phi", ps["wall"], "s", "wall seconds of the members", experiment=E
             ),
             "haff_omega_ratio": var(
                 "haff_phi",
-                ps_omega,
+                ps["omega"],
                 "1",
                 "elastic collision frequency over Enskog's "
                 "2 sigma n g(sigma) sqrt(pi T/m) (control)",
                 experiment=E,
             ),
             "haff_omega_ratio_sem": var(
-                "haff_phi", ps_omega_sem, "1", "standard error of it over members", experiment=E
+                "haff_phi", ps["omega_sem"], "1", "standard error of it over members", experiment=E
             ),
         }
     )
@@ -823,7 +972,9 @@ def exp_haff(sz, seed):
     }
     attrs = {
         "haff_area_fraction": phi,
-        "haff_members": M,
+        "haff_t_few_value": tf,
+        "haff_flow_cell_mfp": cmfp,
+        "haff_sonine_a2": ",".join(f"{float(sonine_a2(x)):.5f}" for x in xis),
         "haff_phi_scan_N": Nsc,
         "haff_phi_scan_xi": xs,
         "haff_phi_scan_members": Ms,
@@ -1106,9 +1257,11 @@ def build(
     seeds = {e: int(seed) + SEED_OFFSETS.get(e, 0) for e in EXPERIMENTS}
     data, coords, rows = {}, {}, []
     attrs = {
-        "title": "error against run time (work-precision) of the hard-disk experiments",
-        "source": "engine.reports.worktime",
-        "Conventions": "CF-1.8",
+        **cf.global_attrs(
+            "error against run time (work-precision) of the hard-disk experiments",
+            "engine.reports.worktime",
+            refs=("scattering", "maxwell", "haff", "mixture", "packing"),
+        ),
         "quick": int(bool(quick)),
         "sizes": json.dumps({e: sz[e] for e in todo}),
         "experiments": ",".join(todo),

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import theory
-from .provenance import U_LEN, dataset, provenance, var
+from .provenance import U_LEN, dataset, meta, provenance, var
 
 
 def _scattering(p):
@@ -64,6 +64,6 @@ def _scattering(p):
             "two-body law atan2(sin chi, cos chi + m2/m1)",
         ),
     }
-    coords = {"b": ("b", b, {"units": U_LEN, "long_name": "impact parameter"})}
+    coords = {"b": ("b", b, meta(U_LEN, "impact parameter"))}
     attrs = provenance("scattering", p, runs, True, {"R12": R12})
     return dataset(data, coords, attrs)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .provenance import U_EN, U_MASS, U_TIME, dataset, provenance, species_coord, var
+from .provenance import U_EN, U_MASS, U_TIME, dataset, meta, provenance, species_coord, var
 from .speeds import speed_start
 
 
@@ -72,7 +72,7 @@ def _energy_decay(p):
         ),
     }
     coords = {
-        "time": ("time", times, {"units": U_TIME, "long_name": "time"}),
+        "time": ("time", times, meta(U_TIME, "time")),
         "species": species_coord(),
     }
     attrs = provenance(

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 
 import numpy as np
 
 from .. import theory
 from ..errors import InputError
-from .provenance import U_LEN, U_TIME, dataset, member_seed, provenance, var
+from .provenance import U_LEN, U_TIME, dataset, member_seed, meta, provenance, var
 
 
 def crater_bed_file(n=1000, seed=0, member=0, root="results/packings") -> Path:
@@ -42,13 +43,20 @@ def _crater(p):
 
     Records the initial and final positions and the radius of every disk (dimension
     ``particle``, the projectile last and flagged), the crater size (fraction of bed disks
-    displaced by more than 0.1 r, seed §3.5) and the stop reason.  With ``snapshots`` = K
-    > 0 it also records K frames of positions (dimension ``frame``) for an animation: a
-    first run finds the time t1 the energy takes to fall to the threshold, a second run
-    samples K evenly spaced times in [0, t1] (sampling moves every disk to the sample time,
-    which changes round-off, so the second run is another, equally valid, realisation; its
-    final state is what the file records).  Frames the second run did not reach (it may end
-    before t1) repeat its final state, and ``frame_time`` says the time shown.
+    displaced by more than 0.1 r, seed §3.5) and the stop reason.
+
+    Frames (dimension ``frame``, for an animation), from the measured run itself:
+
+    * ``frame_interval`` = Δt > 0: one run, sampled at 0, Δt, 2Δt, ... and at its final
+      time (the last frame is the final state the crater is measured on);
+    * ``snapshots`` = K > 0: K frames evenly spaced in [0, t1], t1 the time the energy takes
+      to fall to the threshold: a first run finds t1, a second run samples.  Sampling does
+      not change a run (engine.simulate), so the second run repeats the first bit for bit;
+      the attribute ``frames_same_run`` is 1 when its final state is identical to the
+      first's (checked), and the file records it.  Frames the second run did not reach
+      repeat its final state, and ``frame_time`` says the time shown;
+    * ``trajectory`` = T.gsd: the same frames, with velocities, also as a GSD file (OVITO;
+      engine.trajectory), the projectile of type ``projectile``, the bed ``bed``.
 
     Leaves out: velocities and energy records (figures 5 and 6 need positions only), frames
     unless asked for.
@@ -63,6 +71,10 @@ def _crater(p):
             "scene crater: the run ends when the energy falls to energy_fraction, "
             "which needs xi < 1 or xi_wall < 1"
         )
+    if p["snapshots"] > 0 and p["frame_interval"] > 0:
+        raise InputError("scene crater: give snapshots or frame_interval, not both")
+    if p["trajectory"] and not (p["snapshots"] > 0 or p["frame_interval"] > 0):
+        raise InputError("scene crater: a trajectory needs frames (frame_interval or snapshots)")
     bed = packing.crater_bed(p["n"], member_seed(p["seed"], p["member"]), root=p["bed_cache"])
     st = packing.add_projectile(
         bed, mass=p["mass_ratio"] * float(bed.mass[0]), v0=p["v0"], radius_ratio=p["radius_ratio"]
@@ -74,25 +86,61 @@ def _crater(p):
         until_energy_fraction=p["energy_fraction"],
         max_events=p["max_events"],
     )
-    res = run(st, **kw)
-    runs = [res]
-    frames = None
-    if p["snapshots"] > 0:
-        times = np.linspace(0.0, res.state.time, p["snapshots"])
-        fx, fy, ft = [], [], []
+    fx, fy, ft = [], [], []
+    traj = None
 
-        def on_sample(t, s, c):
-            fx.append(s.x.copy())
-            fy.append(s.y.copy())
-            ft.append(t)
+    def keep(s, events):
+        fx.append(s.x.copy())
+        fy.append(s.y.copy())
+        ft.append(s.time)
+        if traj is not None:
+            traj.append(s, events=events)
 
-        res = run(st, sample_times=times, on_sample=on_sample, **kw)
-        runs.append(res)
-        while len(ft) < p["snapshots"]:
-            fx.append(res.state.x.copy())
-            fy.append(res.state.y.copy())
-            ft.append(res.state.time)
-        frames = (np.array(fx), np.array(fy), np.array(ft))
+    def on_sample(t, s, c):
+        keep(s, c["events"])
+
+    with contextlib.ExitStack() as stack:
+        if p["trajectory"]:
+            from ..trajectory import GSDWriter
+
+            kinds = np.zeros(st.n, np.int64)
+            kinds[-1] = 1
+            traj = stack.enter_context(
+                GSDWriter(p["trajectory"], types=["bed", "projectile"], typeid=kinds)
+            )
+        same_run = 1
+        if p["frame_interval"] > 0:
+            from ..trajectory import frame_times
+
+            res = run(
+                st,
+                sample_times=frame_times(st.time, p["frame_interval"]),
+                on_sample=on_sample,
+                **kw,
+            )
+            runs = [res]
+            if not ft or ft[-1] != res.state.time:
+                keep(res.state, res.events)
+        elif p["snapshots"] > 0:
+            first = run(st, **kw)
+            res = run(
+                st,
+                sample_times=np.linspace(0.0, first.state.time, p["snapshots"]),
+                on_sample=on_sample,
+                **kw,
+            )
+            runs = [first, res]
+            same_run = int(
+                res.state.time == first.state.time
+                and np.array_equal(res.state.x, first.state.x)
+                and np.array_equal(res.state.y, first.state.y)
+            )
+            while len(ft) < p["snapshots"]:
+                keep(res.state, res.events)
+        else:
+            res = run(st, **kw)
+            runs = [res]
+    frames = (np.array(fx), np.array(fy), np.array(ft)) if ft else None
     f = res.state
     nb = bed.n
     r_bed = float(bed.radius[0])
@@ -141,7 +189,7 @@ def _crater(p):
         coords["frame_time"] = (
             "frame",
             frames[2],
-            {"units": U_TIME, "long_name": "time of the frame"},
+            meta(U_TIME, "time of the frame"),
         )
     # the attributes describe the run whose final state is recorded (the second, with frames)
     attrs = provenance(
@@ -158,6 +206,7 @@ def _crater(p):
             "projectile_radius": float(st.radius[-1]),
             "time_final": f.time,
             "runs": len(runs),
+            "frames_same_run": same_run,
         },
     )
     return dataset(data, coords, attrs)

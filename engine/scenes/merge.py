@@ -39,6 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import cf
 from ..errors import InputError
 
 
@@ -107,7 +108,7 @@ def merge_sweep(paths, dims):
             raise InputError(
                 f"merge: cannot combine the files along their coordinates: {exc}"
             ) from None
-        ds.attrs = dict(common, merged_files=len(dss), merge_dims="")
+        ds.attrs = dict(common, merged_files=len(dss), merge_dims="", history=_history(dss, []))
         return ds
     if len(set(dims)) != len(dims):
         raise InputError(f"merge: dimension named twice in {dims}")
@@ -153,6 +154,7 @@ def merge_sweep(paths, dims):
                 )
 
     common, varying = _split_attrs(dss, dims)
+    varying = [k for k in varying if k != "history"]  # one history, made below
     for name in varying:
         if name in first.data_vars or name in first.coords:
             raise InputError(f"merge: attribute {name!r} clashes with a variable of that name")
@@ -176,12 +178,24 @@ def merge_sweep(paths, dims):
                 ds[name] = ds[name].astype(np.float64)
                 ds[name].attrs.pop("flag_values", None)
         else:
-            ds[name].attrs = {"long_name": f"{name} of each merged file (attribute)"}
+            ds[name].attrs = cf.attribute_var_attrs(name, ds[name].dtype.kind in "biuf")
     ds = ds.transpose(*dims, ...)[list(first.data_vars) + varying]
     for d in dims:
         ds[d].attrs = {"long_name": f"scene parameter {d}", "units": "1"}
-    ds.attrs = dict(common, merged_files=len(dss), merge_dims=",".join(dims))
+    ds.attrs = dict(
+        common, merged_files=len(dss), merge_dims=",".join(dims), history=_history(dss, dims)
+    )
     return ds
+
+
+def _history(dss, dims) -> str:
+    """The merged file's history: the first input's, then the merge (CF ``history``)."""
+    scene = dss[0].attrs.get("scene", "?")
+    what = (
+        f"engine.scenes.merge: {len(dss)} files of scene {scene} along "
+        f"{','.join(dims) or 'their coordinates'} (the lines above: the first file's)"
+    )
+    return cf.history(what, dss[0].attrs.get("history"))
 
 
 def _attr_rows(dss, varying, full):

@@ -11,13 +11,15 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__, source_hash
+from .. import __version__, cf, source_hash
 
-U_LEN = "box length"
-U_VEL = "box length / time unit"
-U_MASS = "mass unit"
-U_EN = "mass unit * (box length / time unit)^2"
-U_TIME = "time unit"
+#: the scenes' reduced units (engine.cf): dimensionless, CF units "1", and the long name
+#: says what they are measured in
+U_LEN = cf.LENGTH
+U_VEL = cf.VELOCITY
+U_MASS = cf.MASS
+U_EN = cf.ENERGY
+U_TIME = cf.TIME
 
 
 def member_seed(seed: int, member: int) -> int:
@@ -55,9 +57,15 @@ def git_commit() -> str:
 
 
 def var(dims, data, units, long_name, **extra):
-    attrs = {"units": units, "long_name": long_name}
-    attrs.update(extra)
-    return (dims, np.asarray(data), attrs)
+    """A Dataset variable; ``units`` a :class:`engine.cf.Quantity` or a UDUNITS string."""
+    return (dims, np.asarray(data), meta(units, long_name, **extra))
+
+
+def meta(units, long_name, **extra) -> dict:
+    """``units`` and ``long_name`` (saying what a reduced quantity is measured in)."""
+    if isinstance(units, cf.Quantity):
+        return cf.var_attrs(units, long_name, **extra)
+    return {"units": units, "long_name": long_name, **extra}
 
 
 _SPECIES_ATTRS = {
@@ -74,12 +82,12 @@ def species_coord():
 
 def provenance(name, p, runs, xi_all_one, extra=None) -> dict:
     """Global attributes: scene, parameters, seeds, engine and run records (module doc)."""
-    attrs = {
-        "title": f"hard-disk scene {name}",
-        "scene": name,
-        "source": "engine.scenes (event-driven hard disks; Lauten's five experiments)",
-        "Conventions": "CF-1.8",
-    }
+    attrs = cf.global_attrs(
+        f"hard-disk scene {name}",
+        f"engine.scenes.run_scene({name!r})",
+        refs=cf.SCENE_REFS.get(name, ()),
+    )
+    attrs["scene"] = name
     for k, v in p.items():
         if v is None:  # netCDF has no null attribute; the scenes resolve their Nones first
             v = "none"

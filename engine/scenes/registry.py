@@ -179,7 +179,21 @@ SCENES = {
                     "guard: stop after this many events",
                     (lambda v: v >= 1, "an integer >= 1"),
                 ),
-                P("snapshots", 0, "int", "frames of positions to record (0: none)", COUNT0),
+                P(
+                    "snapshots",
+                    0,
+                    "int",
+                    "frames evenly spaced up to the end (0: none; two identical runs)",
+                    COUNT0,
+                ),
+                P(
+                    "frame_interval",
+                    0.0,
+                    "float",
+                    "time between frames of the one run (0: none)",
+                    NONNEG,
+                ),
+                P("trajectory", "", "str", "also write the frames as this GSD file (OVITO)"),
                 P("bed_cache", "results/packings", "str", "folder of the cached beds"),
             ]
             + common_params()

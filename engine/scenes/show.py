@@ -114,20 +114,24 @@ def _results(ds) -> list[str]:
 
 
 def show(path) -> str:
-    """A short human-readable summary of a scene file (or of a merged file)."""
+    """A short human-readable summary of any netCDF file the project writes: a scene file,
+    a merged file, a state file (packing, crater start, run output) or a report's dataset;
+    each with its CF history."""
     import xarray as xr
 
     path = Path(path)
     if not path.exists():
         raise InputError(f"no such file: {path}")
     try:
-        ds = xr.load_dataset(path)
+        ds = xr.load_dataset(path, decode_times=False, decode_timedelta=False)
     except (OSError, ValueError) as exc:
         raise InputError(f"cannot read {path} as netCDF: {exc}") from None
     a = ds.attrs
     scene = a.get("scene")
     if scene not in SCENES:
-        raise InputError(f"{path} is not a scene file (no known 'scene' attribute)")
+        if "particle" in ds.dims and {"x", "y", "vx", "vy", "radius", "mass"} <= set(ds):
+            return "\n".join(_state_summary(path, ds) + _history(ds))
+        return "\n".join(_generic_summary(path, ds) + _history(ds))
     lines = [f"{path}: scene {scene} ({SCENES[scene].summary})"]
     merged = [d for d in ds.dims if d in ("member",) or d in a.get("merge_dims", "").split(",")]
     if merged:
@@ -170,7 +174,7 @@ def show(path) -> str:
             run.append(f"{k} = {_summ(ds, k)}")
     lines.append("run: " + ", ".join(run))
     lines += ["  " + s for s in _results(ds)]
-    return "\n".join(lines)
+    return "\n".join(lines + _history(ds))
 
 
 def _summ(ds, k) -> str:
@@ -191,3 +195,82 @@ def params_table(name) -> str:
         d = "same as xi" if q.default is None else param_text(q.default)
         rows.append(f"  {q.name:16s} {d:24s} {q.help}")
     return "\n".join(rows)
+
+
+def _history(ds) -> list[str]:
+    h = str(ds.attrs.get("history", "")).strip()
+    return ["history:"] + ["  " + s for s in h.splitlines()] if h else []
+
+
+#: the attributes a state file's summary shows, by line
+_STATE_ATTRS = (
+    (
+        "made by",
+        "made_by method phi_actual seed bed init_file engine_version engine_source_hash".split(),
+    ),
+    (
+        "run",
+        "time_initial events pp_collisions wall_collisions energy_initial energy_final "
+        "wall_seconds stop_reason xi xi_wall tc trajectory_file trajectory_every".split(),
+    ),
+)
+
+
+def _state_summary(path, ds) -> list[str]:
+    """A state file (packing, crater start, ``run`` output)."""
+    a = ds.attrs
+    n = ds.sizes["particle"]
+    W, H = float(a.get("box_width", 1.0)), float(a.get("box_height", 1.0))
+    boundary = a.get("boundary", "periodic" if a.get("periodic", 0) else "walls")
+    r = ds.radius.values.astype(np.float64)
+    m = ds.mass.values.astype(np.float64)
+    e = 0.5 * m * (ds.vx.values**2 + ds.vy.values**2)
+    lines = [
+        f"{path}: state file: {n} disks, box {W:g} x {H:g} ({boundary}), "
+        f"time {float(a.get('time', 0.0)):.12g}"
+    ]
+    lines.append(
+        f"radius {_range(r)}, mass {_range(m)}, area fraction "
+        f"{np.pi * np.sum(r**2) / (W * H):.6g}, kinetic energy {e.sum():.6g}"
+    )
+    if "species" in ds:
+        sp, cnt = np.unique(ds.species.values, return_counts=True)
+        lines.append("species: " + ", ".join(f"{int(s)}: {int(c)} disks" for s, c in zip(sp, cnt)))
+    for label, keys in _STATE_ATTRS:
+        pairs = [
+            f"{k} = {a[k]:.6g}" if isinstance(a[k], float) else f"{k} = {param_text(a[k])}"
+            for k in keys
+            if k in a
+        ]
+        if pairs:
+            lines.append(f"{label}: " + ", ".join(pairs))
+    return lines
+
+
+def _range(v) -> str:
+    v = np.asarray(v, np.float64).reshape(-1)
+    return f"{v.min():.6g}" if v.min() == v.max() else f"{v.min():.6g}..{v.max():.6g}"
+
+
+def _generic_summary(path, ds) -> list[str]:
+    """Any other netCDF file the project writes (the reports' datasets)."""
+    a = ds.attrs
+    lines = [f"{path}: {a.get('title', 'netCDF file')}"]
+    if ds.sizes:
+        lines.append("dimensions: " + ", ".join(f"{d} ({k})" for d, k in ds.sizes.items()))
+    lines.append("variables:")
+    for name, v in ds.data_vars.items():
+        u = v.attrs.get("units")
+        lines.append(
+            f"  {name}({', '.join(v.dims)}): {v.attrs.get('long_name', '')}"
+            + (f" [{u}]" if u is not None else "")
+        )
+    skip = {"title", "history", "references", "Conventions", "source"}
+    short = [
+        f"{k} = {param_text(v) if not isinstance(v, np.ndarray) else v.tolist()}"
+        for k, v in a.items()
+        if k not in skip and len(str(v)) <= 60
+    ]
+    if short:
+        lines.append("attributes: " + ", ".join(short))
+    return lines
