@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 
 import numpy as np
@@ -128,25 +127,29 @@ def worktime_figure(ds, path):
 
         panels.append(p_energy)
 
-    if "haff_deviation_few" in ds:
+    if "haff_few_local_s" in ds:
         for a_, xi in enumerate(ds.haff_xi.values):
 
             def p_haff(ax, a_=a_, xi=xi):
                 w = ds.haff_wall_seconds.values[a_]
                 lab = [f"N={v}" for v in ds.haff_N.values]
-                tf = json.loads(ds.attrs["sizes"])["haff"]
-                _panel(ax, w, ds.haff_deviation_few.values[a_], lab, f"t ≤ {tf['t_few']:g}τ")
-                _panel(
-                    ax,
-                    w,
-                    ds.haff_deviation_all.values[a_],
-                    [""] * len(w),
-                    f"t ≤ {tf['t_max']:g}τ",
-                    "s-",
-                )
-                _panel(ax, w, ds.haff_noise.values[a_], [""] * len(w), "s.e.", "k:")
-                ax.set_title(f"Haff's law, ξ = {xi:g} (knob: N)", fontsize=8)
-                ax.set_ylabel("max |T/T_Haff − 1|")
+                tf = ds.attrs["haff_t_few_value"]
+                for key, name, fmt in (
+                    ("E", "E/N, τ", "o-"),
+                    ("E_s", "E/N, τ_Sonine", "s-"),
+                    ("local_s", "local flow out, τ_Sonine", "^-"),
+                ):
+                    _panel(
+                        ax,
+                        w,
+                        np.abs(ds[f"haff_few_{key}"].values[a_] - 1.0),
+                        lab if key == "E" else [""] * len(w),
+                        name,
+                        fmt,
+                    )
+                _panel(ax, w, ds.haff_few_local_s_sem.values[a_], [""] * len(w), "s.e.", "k:")
+                ax.set_title(f"Haff's law, ξ = {xi:g}, t = {tf:g}τ (knob: N)", fontsize=8)
+                ax.set_ylabel("|T/T_Haff − 1|")
 
             panels.append(p_haff)
 
@@ -161,6 +164,15 @@ def worktime_figure(ds, path):
                 [f"φ={v:g}" for v in ds.haff_phi.values],
                 "max |T/T_Haff − 1|",
             )
+            if "haff_phi_scan_few_local_s" in ds:
+                _panel(
+                    ax,
+                    w,
+                    np.abs(ds.haff_phi_scan_few_local_s.values - 1.0),
+                    [""] * len(w),
+                    "at t_few, local flow out, τ_Sonine",
+                    "^-",
+                )
             _panel(ax, w, ds.haff_phi_scan_noise.values, [""] * len(w), "s.e.", "k:")
             _panel(
                 ax,

@@ -73,8 +73,7 @@ import time as _time
 
 import numpy as np
 
-from .. import cf
-from ..scenes.provenance import U_TIME, member_seed, meta, var
+from ..scenes.provenance import U_TIME, member_seed, var
 from ..theory import (
     KS_MEAN,
     enskog_frequency,
@@ -199,7 +198,7 @@ class _Clock:
 
 
 def _coord(dim, data, units, long_name):
-    return (dim, np.asarray(data), meta(units, long_name))
+    return (dim, np.asarray(data), {"units": units, "long_name": long_name})
 
 
 def _zero_momentum_scale(st, T0=1.0):
@@ -1257,11 +1256,9 @@ def build(
     seeds = {e: int(seed) + SEED_OFFSETS.get(e, 0) for e in EXPERIMENTS}
     data, coords, rows = {}, {}, []
     attrs = {
-        **cf.global_attrs(
-            "error against run time (work-precision) of the hard-disk experiments",
-            "engine.reports.worktime",
-            refs=("scattering", "maxwell", "haff", "mixture", "packing"),
-        ),
+        "title": "error against run time (work-precision) of the hard-disk experiments",
+        "source": "engine.reports.worktime",
+        "Conventions": "CF-1.8",
         "quick": int(bool(quick)),
         "sizes": json.dumps({e: sz[e] for e in todo}),
         "experiments": ",".join(todo),
