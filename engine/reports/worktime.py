@@ -73,7 +73,8 @@ import time as _time
 
 import numpy as np
 
-from ..scenes.provenance import U_TIME, member_seed, var
+from .. import cf
+from ..scenes.provenance import U_TIME, member_seed, meta, var
 from ..theory import (
     KS_MEAN,
     enskog_frequency,
@@ -198,7 +199,7 @@ class _Clock:
 
 
 def _coord(dim, data, units, long_name):
-    return (dim, np.asarray(data), {"units": units, "long_name": long_name})
+    return (dim, np.asarray(data), meta(units, long_name))
 
 
 def _zero_momentum_scale(st, T0=1.0):
@@ -1256,9 +1257,11 @@ def build(
     seeds = {e: int(seed) + SEED_OFFSETS.get(e, 0) for e in EXPERIMENTS}
     data, coords, rows = {}, {}, []
     attrs = {
-        "title": "error against run time (work-precision) of the hard-disk experiments",
-        "source": "engine.reports.worktime",
-        "Conventions": "CF-1.8",
+        **cf.global_attrs(
+            "error against run time (work-precision) of the hard-disk experiments",
+            "engine.reports.worktime",
+            refs=("scattering", "maxwell", "haff", "mixture", "packing"),
+        ),
         "quick": int(bool(quick)),
         "sizes": json.dumps({e: sz[e] for e in todo}),
         "experiments": ",".join(todo),
