@@ -10,6 +10,7 @@ dependencies:
   - numba >=0.59
   - xarray >=2024.1
   - netcdf4 >=1.6
+  - gsd >=3.2
   - matplotlib-base >=3.8
   - pillow
   - pyyaml
