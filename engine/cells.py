@@ -13,7 +13,7 @@ width is far below the spacing between disks: at the seed's gas (N = 1000, r = 0
 φ ≈ 0.003) diameter-sized cells make a disk cross ~90 cells between collisions.  The width
 is therefore
 
-    w = max(min(λ/2, 2 s), d_small),   λ = 1/(√8 n d) (mean free path),  s = √(W·H/N),
+    w = max(min(λ/2, s), d_small),   λ = 1/(√8 n d) (mean free path),  s = √(W·H/N),
 
 d_small the largest small diameter, a rule measured in ``benchmarks/bench_engine.py``; a
 ``cell_factor`` α overrides it with w = max(α s, d_small).  Disks wider than
@@ -75,10 +75,11 @@ def plan_grid(radius, box_width, box_height, boundary, cell_factor=None, use_gri
     d_med = float(np.median(d))
     spacing = math.sqrt(box_width * box_height / n)
     if cell_factor is None:
-        # half a mean free path λ = 1/(√8 n d) (Chapman–Enskog, dilute 2D gas), at most two
-        # spacings: measured best at φ = 0.003 … 0.3 (benchmarks/bench_engine.py)
+        # half a mean free path λ = 1/(√8 n d) (Chapman–Enskog, dilute 2D gas), at most one
+        # spacing (about one disk per cell): measured best at φ = 0.003 … 0.3 in CPU time
+        # (benchmarks/bench_engine.py; two spacings cost 8-20% more at φ ≤ 0.01)
         mfp = box_width * box_height / (math.sqrt(8.0) * n * d_med)
-        target = min(0.5 * mfp, 2.0 * spacing)
+        target = min(0.5 * mfp, spacing)
     else:
         target = alpha * spacing
     large = large_mask(radius, target)
