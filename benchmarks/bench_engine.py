@@ -1,20 +1,26 @@
-"""Engine benchmark: pair collisions per second, compile time apart, memory per disk.
+"""Engine benchmark: pair collisions per CPU second, compile time apart, memory per disk.
 
-    python benchmarks/bench_engine.py [--quick] [--repeats 3] [--cell-factor A]
+    python benchmarks/bench_engine.py [--quick] [--repeats 3] [--sizes 1e3,1e4,1e5,1e6] [--big]
+                                      [--cell-factor A]
 
-Systems: N = 10^3 … 10^6 at φ = 0.01 and 0.3 in a periodic unit box, and the seed paper's gas
-(N = 1000, r = 0.001, walls).  Each system starts from a jittered square lattice with unit
-speeds in random directions and is first run for 2 collisions per disk (not timed); then the
-timed run goes on for max(10^6, 5 N) pair collisions (a tenth in --quick).  The table prints the
-median over repeats of collisions per second, the cost per collision relative to N = 10^4 at
-the same φ, events per collision (collisions + wall hits + cell crossings + stale events),
-and the memory the run allocates per disk (tracemalloc peak over the run / N).
+Systems: N = 10^3 … 10^6 (``--sizes``; ``--big`` adds 10^7 when memory allows) at φ = 0.01 and
+0.3 in a periodic unit box, and the seed paper's gas (N = 1000, r = 0.001) with walls and
+periodic.  Each system starts from a jittered square lattice with unit speeds in random
+directions and is first run for 2 collisions per disk (at most 10^6 pair collisions: 0.2
+per disk at 10^7), not timed; then each timed run goes on for max(10^6, min(5 N, 2·10^6))
+pair collisions (a tenth in --quick).  A shared machine's load distorts wall time, so the
+figures are collisions per CPU second (``time.process_time``), wall-clock beside them, with
+the 1-minute load average (``os.getloadavg``) at the end of each run: all medians over
+``--repeats`` (at least 3) runs.  Columns: the cost per collision relative to N = 10^4 at the
+same φ, events per collision (collisions + wall hits + cell crossings + stale events), and
+the memory the run allocates per disk (tracemalloc peak over the run / N).
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
 import sys
 import time
@@ -40,10 +46,10 @@ def lattice(n, phi, seed=1, boundary="periodic", r=None):
     return make_state(x, y, np.cos(th), np.sin(th), r, 1.0, boundary=boundary)
 
 
-def measure(st, ncoll, repeats, cell_factor):
-    warm = run(st, until_mean_collisions=2, cell_factor=cell_factor, check=False)
+def measure(st, ncoll, repeats, cell_factor, warm_pairs):
+    warm = run(st, until_pp_collisions=warm_pairs, cell_factor=cell_factor, check=False)
     st = warm.state
-    rates, cpu_rates, epc, mem = [], [], [], []
+    rates, cpu_rates, epc, mem, load = [], [], [], [], []
     for _ in range(repeats):
         tracemalloc.start()
         cpu = time.process_time()
@@ -51,21 +57,37 @@ def measure(st, ncoll, repeats, cell_factor):
         cpu = time.process_time() - cpu
         peak = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
+        load.append(os.getloadavg()[0])
         rates.append(res.pp_collisions / res.wall_seconds)
         cpu_rates.append(res.pp_collisions / cpu)
         epc.append(res.events / res.pp_collisions)
         mem.append(peak / st.n)
     med = statistics.median
-    return med(rates), med(cpu_rates), med(epc), med(mem), res
+    return med(rates), med(cpu_rates), med(epc), med(mem), med(load), res
+
+
+def available_bytes():
+    """MemAvailable from /proc/meminfo (inf where there is none)."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return math.inf
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=3, help="at least 3")
     ap.add_argument("--cell-factor", type=float, default=None)
     ap.add_argument("--sizes", default="1e3,1e4,1e5,1e6")
+    ap.add_argument("--big", action="store_true", help="add N = 10^7 (needs about 3 GB)")
     args = ap.parse_args(argv)
+    if args.repeats < 3:
+        ap.error("--repeats must be at least 3 (the figures are medians)")
 
     t = time.perf_counter()
     first = run(lattice(100, 0.1), max_events=10)
@@ -75,6 +97,11 @@ def main(argv=None):
     )
 
     sizes = [int(float(s)) for s in args.sizes.split(",")]
+    if args.big and 10**7 not in sizes:
+        if available_bytes() > 3e9:
+            sizes.append(10**7)
+        else:
+            print("N = 10^7 left out: less than 3 GB of memory available\n")
     rows = []
     systems = [
         (f"periodic phi={phi}", n, lambda n=n, phi=phi: lattice(n, phi))
@@ -82,22 +109,27 @@ def main(argv=None):
         for n in sizes
     ]
     systems.append(("seed gas, walls", 1000, lambda: lattice(1000, 0, boundary="walls", r=0.001)))
+    systems.append(("seed gas, periodic", 1000, lambda: lattice(1000, 0, r=0.001)))
     print(
         f"{'system':<20} {'N':>8} {'collisions/s':>13} {'coll/CPU s':>13} {'cost vs 1e4':>11} "
-        f"{'events/coll':>11} {'bytes/disk':>10} {'cells':>11}"
+        f"{'events/coll':>11} {'bytes/disk':>10} {'load 1m':>7} {'cells':>11}"
     )
     ref = {}
     for name, n, make in systems:
-        ncoll = max(10**6, 5 * n) // (10 if args.quick else 1)
-        rate, cpu_rate, epc, mem, res = measure(make(), ncoll, args.repeats, args.cell_factor)
+        ncoll = max(10**6, min(5 * n, 2 * 10**6)) // (10 if args.quick else 1)
+        warm = min(n, 10**6)  # 2 collisions per disk, at most 2·10^6 collisions
+        rate, cpu_rate, epc, mem, load, res = measure(
+            make(), ncoll, args.repeats, args.cell_factor, warm
+        )
         if n == 10**4:
             ref[name] = cpu_rate
-        rows.append((name, n, rate, cpu_rate, epc, mem, res.cells))
-    for name, n, rate, cpu_rate, epc, mem, cells in rows:
+        rows.append((name, n, rate, cpu_rate, epc, mem, load, res.cells))
+        print(f"  ({name}, N = {n}: done)", file=sys.stderr, flush=True)
+    for name, n, rate, cpu_rate, epc, mem, load, cells in rows:
         rel = ref.get(name, float("nan")) / cpu_rate
         print(
             f"{name:<20} {n:>8d} {rate:>13.3e} {cpu_rate:>13.3e} {rel:>11.2f} {epc:>11.2f} "
-            f"{mem:>10.0f} {cells[0]:>5d}x{cells[1]:<5d}"
+            f"{mem:>10.0f} {load:>7.2f} {cells[0]:>5d}x{cells[1]:<5d}"
         )
     sys.stdout.flush()
 
