@@ -45,18 +45,33 @@ at fixed N separates density effects from size effects, and a control measures t
 collision frequency of the same starts against Enskog's ω (it tests g(σ), the starts and the
 engine, leaving inelasticity as the only difference).
 
-Measured at the full sizes (φ = 0.1, 8 members; see the table for the numbers of a run): the
-control agrees with Enskog–Henderson to ≤ 0.5 % (φ = 0.02 … 0.2); at t ≤ 3τ the deviation
-from Haff's law is ≈ 6 % (ξ = 0.9) and ≈ 10 % (ξ = 0.8), T falling more slowly than the law,
-the same for every N from 300 to 10⁴ (so not noise, which falls as 1/√N, nor system size),
-and it scales with density: 1.2 %, 3.4 %, 6 %, 10 % at φ = 0.02, 0.05, 0.1, 0.2 (ξ = 0.9).
-It is the cooling rate beyond Enskog's molecular chaos: after a few collisions per disk the
-loss per collision falls to ~0.95–0.97 of (1 − ξ²) T and the collision rate to ~0.98 of ω
-(velocity correlations that inelastic collisions build up; the kurtosis a2 ≈ −0.025 matches
-the Sonine value of van Noije & Ernst 1998 and accounts for only ~0.5 % of ζ).  Over
-t ≤ 10τ the deviation grows with N (ξ = 0.9: 4 % at N = 100 to 17 % at 10⁴; ξ = 0.8: 3 % to
-31 %): the shear and clustering instability of the larger boxes.  Only N = 100 (L ≈ 6
-mean free paths) looks closer to the law, because its noise is large and it is stable.
+*First Sonine correction.*  The cooling state is not Maxwellian: its kurtosis is
+a₂ = ⟨c⁴⟩/⟨c⁴⟩_Maxwell − 1 = 16(1 − ξ)(1 − 2ξ²)/(9 + 24d − ξ(41 − 8d) + 30ξ²(1 − ξ))
+(van Noije & Ernst, Granular Matter 1, 57 (1998); d = 2), and the cooling rate becomes
+ζ = ζ₀ (1 + 3a₂/16), so τ_S = τ/(1 + 3a₂/16) (``haff_tau(..., sonine=True)``); at ξ = 0.9
+a₂ = −0.0269 and T(3τ) rises by 0.8 %.
+
+*Temperature relative to the local flow.*  E/N counts the kinetic energy of any mean flow as
+heat.  :func:`local_temperature` takes the mass-weighted mean velocity u_c of each cell of a
+k × k grid out, T_loc = Σ ½ m |v − u_c|² / Σ_c (n_c − 1) (each cell's mean removes one disk's
+two degrees of freedom, so T_loc is unbiased for independent Maxwellian velocities on any
+grid); :func:`flow_cells` makes the cells ``FLOW_CELL_MFP`` = 6.5 Enskog mean free paths
+λ = 1/(2√2 n σ g(σ)) wide, so the grid is the same in units of λ at every N.
+
+Measured at the full sizes (engine.reports.worktime, φ = 0.1, 150 000 disks per point; ±
+one standard error): T/T_Haff at t = 3τ, ξ = 0.9, with T = E/N against τ is 1.033, 1.044,
+1.053, 1.056, 1.053 (± 0.002) at N = 300, 600, 1000, 2000, 8000 — it grows with N — and with
+the local flow out against τ_S 1.019, 1.021, 1.023, 1.022, 1.018 (± 0.002): the N dependence
+is the flow energy of the shear mode, unstable in boxes wider than ≈ 25 λ (Goldhirsch &
+Zanetti 1993).  ξ = 0.8: 1.074 … 1.096 (E/N, τ) and 1.035 … 1.044 (local, τ_S).  The part
+that remains (≈ 2 % at ξ = 0.9, ≈ 4 % at 0.8) grows with density (1.007, 1.012, 1.021, 1.028
+at φ = 0.02, 0.05, 0.1, 0.2, N = 3000) while the elastic collision frequency agrees with
+Enskog–Henderson to ≤ 0.5 %: velocity correlations beyond molecular chaos (Pöschel,
+Brilliantov & Schwager, IJMPC 13, 1263 (2002); Nakanishi, PRE 67, 010301 (2003); Kawahara &
+Nakanishi, cond-mat/0309130).  The flow-subtracted value depends on the grid (N = 300, τ:
+1.039, 1.034, 1.030, 1.025, 1.022 on k = 1, 2, 3, 4, 6): the correlations reach over a few
+λ, and a finer grid removes part of them.  Over t ≤ 10τ, E/N departs by 5–15 % (ξ = 0.9) and
+15–29 % (ξ = 0.8), growing with N (clustering).
 """
 
 from __future__ import annotations
