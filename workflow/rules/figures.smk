@@ -1,4 +1,24 @@
-"""The paper's figures 1-6 and the crater animation; the scripts read merged datasets only."""
+"""The paper's figures 1-6 and the crater animation; the scripts read merged datasets only.
+
+Each is in the HTML report (``snakemake --report results/report.html``, after a run) with
+its caption from workflow/report/, under the category FIGURES_CATEGORY; the report's front
+page is workflow/report/workflow.rst.
+"""
+
+FIGURES_CATEGORY = "Figures of the paper"
+
+
+report: "../report/workflow.rst"
+
+
+#: The files of figure ``name`` (one per config format, as figure() lists them), the PNG
+#: flagged for the report with the caption workflow/report/<caption>.rst (the report shows
+#: PNG files; other formats are left out of it).
+report_figure = lambda name, caption, subcategory: [
+    (report(f, caption=f"../report/{caption}.rst", category=FIGURES_CATEGORY,
+            subcategory=subcategory) if f.endswith(".png") else f)
+    for f in figure(name)
+]
 
 
 rule fig1_scattering:
@@ -6,7 +26,7 @@ rule fig1_scattering:
         f"{OUT}/scattering/scattering.nc",
         plotting=PLOTTING,
     output:
-        figure("fig1_scattering"),
+        report_figure("fig1_scattering", "fig1", "Fig. 1: scattering angle"),
     log:
         f"{LOGS}/figures/fig1_scattering.log",
     resources:
@@ -23,7 +43,7 @@ rule fig2_gas_speeds:
         f"{OUT}/gas/gas.nc",
         plotting=PLOTTING,
     output:
-        figure("fig2_gas_speeds"),
+        report_figure("fig2_gas_speeds", "fig2", "Fig. 2: gas speeds"),
     log:
         f"{LOGS}/figures/fig2_gas_speeds.log",
     resources:
@@ -40,7 +60,7 @@ rule fig3_mixture_speeds:
         f"{OUT}/mixture/mixture.nc",
         plotting=PLOTTING,
     output:
-        figure("fig3_mixture_speeds"),
+        report_figure("fig3_mixture_speeds", "fig3", "Fig. 3: mixture speeds"),
     log:
         f"{LOGS}/figures/fig3_mixture_speeds.log",
     resources:
@@ -57,7 +77,7 @@ rule fig4_energy_decay:
         f"{OUT}/energy_decay/energy_decay.nc",
         plotting=PLOTTING,
     output:
-        figure("fig4_energy_decay"),
+        report_figure("fig4_energy_decay", "fig4", "Fig. 4: energy decay"),
     log:
         f"{LOGS}/figures/fig4_energy_decay.log",
     resources:
@@ -74,7 +94,7 @@ rule fig5_crater_bed:
         f"{OUT}/crater/{SWEEP_FILES[crater_sweeps()[0]]}_sweep.nc",
         plotting=PLOTTING,
     output:
-        figure("fig5_crater_bed"),
+        report_figure("fig5_crater_bed", "fig5", "Fig. 5: crater bed"),
     log:
         f"{LOGS}/figures/fig5_crater_bed.log",
     params:
@@ -94,7 +114,7 @@ rule fig6_crater_size:
         **{s: f"{OUT}/crater/{SWEEP_FILES[s]}_sweep.nc" for s in crater_sweeps()},
         plotting=PLOTTING,
     output:
-        figure("fig6_crater_size"),
+        report_figure("fig6_crater_size", "fig6", "Fig. 6: crater size"),
     log:
         f"{LOGS}/figures/fig6_crater_size.log",
     params:
@@ -113,7 +133,12 @@ rule crater_gif:
         f"{OUT}/crater/animation.nc",
         plotting=PLOTTING,
     output:
-        f"{FIGURES}/crater_impact.gif",
+        report(
+            f"{FIGURES}/crater_impact.gif",
+            caption="../report/crater_gif.rst",
+            category=FIGURES_CATEGORY,
+            subcategory="Crater animation",
+        ),
     log:
         f"{LOGS}/figures/crater_impact.log",
     params:

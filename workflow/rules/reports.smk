@@ -14,6 +14,9 @@ section may be left out, or given under ``reports:`` when that is a mapping)::
     stability:
       quick: false          # shrink the long stability cases
 
+The markdown tables and the figure are in the HTML report (``snakemake --report
+results/report.html``) with their captions from workflow/report/, category "Reports".
+
 The crater beds of the report are cached packings in results/packings (where rule packing
 puts them); the report makes any that are missing itself, under seeds no other rule uses.
 """
@@ -34,8 +37,18 @@ rule report_error_vs_runtime:
         engine=ENGINE_SOURCES,
     output:
         nc=f"{OUT}/reports/error_vs_runtime.nc",
-        md=f"{OUT}/reports/error_vs_runtime.md",
-        png=f"{OUT}/reports/error_vs_runtime.png",
+        md=report(
+            f"{OUT}/reports/error_vs_runtime.md",
+            caption="../report/error_vs_runtime_md.rst",
+            category="Reports",
+            subcategory="Error against run time",
+        ),
+        png=report(
+            f"{OUT}/reports/error_vs_runtime.png",
+            caption="../report/error_vs_runtime_png.rst",
+            category="Reports",
+            subcategory="Error against run time",
+        ),
     log:
         f"{LOGS}/reports/error_vs_runtime.log",
     params:
@@ -54,7 +67,12 @@ rule report_stability:
         flag=NUMBA_FLAG,
         engine=ENGINE_SOURCES,
     output:
-        md=f"{OUT}/reports/stability.md",
+        md=report(
+            f"{OUT}/reports/stability.md",
+            caption="../report/stability.rst",
+            category="Reports",
+            subcategory="Stability",
+        ),
         nc=f"{OUT}/reports/stability.nc",
     log:
         f"{LOGS}/reports/stability.log",
