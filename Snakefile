@@ -9,6 +9,8 @@ workflow/scripts/.  Everything is written under the config's ``outdir`` (default
 the cached packings under results/packings/.
 """
 
+import os
+
 from snakemake.utils import min_version
 
 min_version("8.0")
@@ -34,7 +36,6 @@ include: "workflow/rules/reports.smk"
 # merges and figures are short: on a cluster they run in the main Snakemake process
 localrules:
     all,
-    merge_members,
     merge_energy_decay,
     merge_crater_sweep,
     fig1_scattering,
@@ -50,3 +51,12 @@ rule all:
     default_target: True
     input:
         all_targets(),
+
+
+# With config `benchmarks: true` (benchmarks/bench_pipeline.py), every rule that makes files
+# gets a benchmark file, OUT/logs/benchmarks/RULE/<its wildcards>.tsv: per-job seconds.
+if config.get("benchmarks", False):
+    for _rule in workflow.rules:
+        if _rule.benchmark is None and _rule.output:
+            _parts = ["benchmarks", _rule.name] + [f"{{{w}}}" for w in sorted(_rule.wildcard_names)]
+            _rule.benchmark = os.path.join(LOGS, *_parts) + ".tsv"

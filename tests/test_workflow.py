@@ -2,8 +2,9 @@
 
 One run of ``snakemake --cores 2 --configfile config/quick.yaml`` (module fixture), then:
 every merged dataset and figure exists and reopens; a second run has nothing to do; a changed
-sweep value reruns only its point and what is downstream; a config that breaks the schema is
-refused with a message; the linter passes; a deleted sweep point is remade by exactly one job
+sweep value reruns only its point (one job, all of its members) and what is downstream; a
+named sweep adds only its own jobs; a config that breaks the schema is refused with a
+message; the linter passes; a deleted or forced sweep point is remade by exactly one job
 (last: it leaves the merged files out of date).  The engine is imported from the installed
 package and its numba cache is the project's (engine sets NUMBA_CACHE_DIR next to the
 package), so compilation is shared.
@@ -139,6 +140,9 @@ def test_every_figure_and_dataset(project):
             assert ds.sizes["member"] == cfg["crater"]["members"]
             size = ds.crater_size.values
             assert np.all((size >= 0) & (size <= 1)) and np.nanmax(size) > 0
+            # every member keeps its own record: its own seed and bed
+            assert len(np.unique(ds.seed_used.values)) == cfg["crater"]["members"]
+            assert np.all(ds.seed_used.values == ds.seed_used.values[:1])
     for name in FIGURES:
         png = out / "figures" / f"{name}.png"
         assert png.stat().st_size > 10_000, png
@@ -158,10 +162,22 @@ def test_changed_sweep_value_reruns_only_its_point(project, tmp_path):
     changed = tmp_path / "changed.yaml"
     changed.write_text(yaml.safe_dump({"crater": {"sweeps": {"mass_ratio": masses}}}))
     counts = job_counts(snakemake(project, "-n", extra_config=[changed]))
-    n_members = cfg["crater"]["members"]
-    assert counts.pop("crater_member") == n_members
+    # one job runs every member of the new point
+    assert counts.pop("crater_point") == 1
     assert set(counts) <= {"all", "merge_crater_sweep", "fig6_crater_size", "fig5_crater_bed"}
     assert counts.get("merge_crater_sweep") == 1
+
+
+def test_named_sweep_adds_only_its_jobs(project, tmp_path):
+    # a sweep of its own (other n, other member count): its points, its beds, its merge;
+    # the beds job makes the new beds, and the existing points do not rerun for it
+    extra = tmp_path / "named.yaml"
+    sweep = {"vary": "mass_ratio", "values": [10, 30], "params": {"n": 100}, "members": 3}
+    extra.write_text(yaml.safe_dump({"crater": {"sweeps": {"mass_n100": sweep}}}))
+    counts = job_counts(snakemake(project, "-n", extra_config=[extra]))
+    assert counts == {"crater_beds": 1, "crater_point": 2, "merge_crater_sweep": 1, "all": 1}
+    p = snakemake(project, "-n", "-p", extra_config=[extra])
+    assert "crater/mass_ratio~10/radius_ratio~5/xi~0.5/members~3/n~100/members.nc" in p.stdout
 
 
 @pytest.mark.parametrize(
@@ -188,14 +204,14 @@ def test_lint(project):
 
 
 def test_deleted_sweep_point_reruns_one_job(project):
-    members = sorted(_outdir(project).glob("crater/mass_ratio~*/radius_ratio~*/xi~*/member_*.nc"))
-    assert len(members) > 2
-    target = members[len(members) // 2]
+    points = sorted(_outdir(project).glob("crater/mass_ratio~*/radius_ratio~*/xi~*/members.nc"))
+    assert len(points) > 2
+    target = points[len(points) // 2]
     rel = str(target.relative_to(project))
-    # forcing an up-to-date point reruns its job only
-    assert job_counts(snakemake(project, "-n", "--force", rel)) == {"crater_member": 1}
+    # forcing an up-to-date point reruns its job only (all of its members, in one process)
+    assert job_counts(snakemake(project, "-n", "--force", rel)) == {"crater_point": 1}
     target.unlink()
-    assert job_counts(snakemake(project, "-n", rel)) == {"crater_member": 1}
+    assert job_counts(snakemake(project, "-n", rel)) == {"crater_point": 1}
     snakemake(project, "--cores", "2", rel)
     assert target.exists()
     # the merged sweeps and the figures are older than the remade member now: only they

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..state import State, read_state, write_state
-from .make import check_packing, make_packing
+from .make import check_packing, content_hash, make_packing
 from .request import DEFAULT_ROOT, DEFAULT_TIME_BUDGET, packing_spec
 
 
@@ -23,7 +23,11 @@ def read_attrs(path) -> dict:
 def load_packing(path, expect_name=None) -> State:
     """Read a packing file and check it (own grid check; state.validate needs engine.grid).
 
-    With ``expect_name``, the file's ``packing_name`` attribute must match it.
+    With ``expect_name``, the file's ``packing_name`` attribute must match it.  A file that
+    records the hash of its checked content (``content_sha256``, written by make_packing
+    after its check) and whose arrays still hash to it is not checked again: the check's
+    pair search loads numba kernels a job otherwise need not load, for a verdict already
+    known.  Any other file (older, edited, made elsewhere) gets the full check.
     """
     path = Path(path)
     st = read_state(path, check=False)
@@ -38,7 +42,9 @@ def load_packing(path, expect_name=None) -> State:
         if "region" in attrs
         else (0.0, st.box_width, 0.0, st.box_height)
     )
-    check_packing(st.x, st.y, st.radius, region, what=str(path))
+    known = attrs.get("content_sha256")
+    if known is None or known != content_hash(st.x, st.y, st.radius, region):
+        check_packing(st.x, st.y, st.radius, region, what=str(path))
     return st
 
 

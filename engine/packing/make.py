@@ -106,6 +106,19 @@ def check_packing(x, y, radius, region, what="packing"):
     return ratio, float(h.min())
 
 
+def content_hash(x, y, radius, region) -> str:
+    """SHA-256 (hex) of what :func:`check_packing` checks: the region and the float64 bytes
+    of x, y and radius.  A packing file records it when made (``content_sha256``), after the
+    check passed; a file whose arrays hash to the same value needs no check again."""
+    import hashlib
+
+    h = hashlib.sha256(b"region,x,y,radius float64 v1")
+    h.update(np.asarray(region, dtype=np.float64).tobytes())
+    for a in (x, y, radius):
+        h.update(np.ascontiguousarray(a, dtype=np.float64).tobytes())
+    return h.hexdigest()
+
+
 # ============================================================================= packings
 
 
@@ -208,6 +221,7 @@ def make_packing(
         "kT": spec.kT,
         "generator": GENERATOR,
         "numpy_version": np.__version__,
+        "content_sha256": content_hash(x, y, radius, spec.region),
         "min_contact_ratio": pair_ratio,
         "min_wall_gap_ratio": wall_ratio,
         "generation_seconds": time.perf_counter() - t_start,

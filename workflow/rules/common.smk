@@ -1,22 +1,25 @@
 """Helpers shared by the rule files (the output tree, file lists built from the config, and
 the engine's sources, declared as inputs so that an edit to the engine reruns what used it).
 
-Output tree (OUT = config["outdir"], default results)::
+Output tree (OUT = config["outdir"], default results).  One job per sweep point (or per
+ensemble without a sweep) runs all of that point's members in one process
+(engine.scenes.batch); its file holds every member's own record along ``member``::
 
     OUT/numba.flag                                            numba compiled once (warm_numba)
     OUT/scattering/scattering.nc                              figure 1 (one job, every b)
-    OUT/gas/member_{member}.nc          -> OUT/gas/gas.nc     figure 2
-    OUT/mixture/member_{member}.nc      -> OUT/mixture/mixture.nc               figure 3
-    OUT/energy_decay/xi~{xi}/member_{member}.nc -> OUT/energy_decay/energy_decay.nc  figure 4
-    OUT/crater/mass_ratio~{M}/radius_ratio~{R}/xi~{xi}/member_{member}.nc
-                                        -> OUT/crater/{mass,radius,xi}_sweep.nc  figures 5, 6
+    OUT/gas/gas.nc, OUT/mixture/mixture.nc                    figures 2, 3 (one job each)
+    OUT/energy_decay/xi~{xi}/members.nc -> OUT/energy_decay/energy_decay.nc  figure 4
+    OUT/crater/mass_ratio~{M}/radius_ratio~{R}/xi~{xi}[/{key}~{value}...]/members.nc
+                                        -> OUT/crater/{mass,radius,xi,<name>}_sweep.nc  figs 5, 6
     OUT/crater/animation.nc             -> OUT/figures/crater_impact.gif
     OUT/figures/fig{1..6}_*.{png,pdf}
     OUT/logs/...                                              one log per job
+    results/packings/...                                      the crater beds (rule crater_beds)
 """
 
 import ast
 import math
+import posixpath
 import sys
 from pathlib import Path
 
@@ -30,6 +33,17 @@ from engine import scenes as _scenes
 from engine.errors import InputError
 
 SCHEMA = "workflow/schemas/config.schema.yaml"
+
+
+def num(v):
+    """A number as it appears in file names and on the scenes' command line: the shortest
+    decimal that reads back as the same float, without a trailing ".0" (25, 0.5, 1e-05)."""
+    v = float(v)
+    if not math.isfinite(v):
+        raise ValueError(f"not a finite number: {v}")
+    if v == int(v) and abs(v) < 1e15:
+        return str(int(v))
+    return repr(v)
 
 
 # ------------------------------------------------------------------------- the config's checks
@@ -65,20 +79,144 @@ def value_checks(config):
 
     c = config["crater"]
     params = dict(c["params"], seed=c["seed"])
-    points = [("crater.point", dict(c["point"]))] + [
-        (f"crater.sweeps.{k}", {k: v}) for k, values in c["sweeps"].items() for v in values
-    ]
-    for key, point in points:
-        yield key, lambda point=point: _scenes.resolve("crater", dict(params, **point))
-    yield "crater.params.n", lambda: _packing.packing_spec(
-        _scenes.resolve("crater", params)["n"], _packing.CRATER_PHI, _packing.CRATER_REGION,
-        "rsa"
+    yield "crater.point", lambda: _scenes.resolve("crater", dict(params, **c["point"]))
+    yield "crater.point.radius_ratio", lambda: _fits_bed(
+        _scenes.resolve("crater", dict(params, **c["point"]))
     )
-    for key, point in points:
-        if "radius_ratio" in point:
-            yield f"{key}.radius_ratio" if key == "crater.point" else key, (
-                lambda point=point: _fits_bed(_scenes.resolve("crater", dict(params, **point)))
+    try:
+        table = crater_sweep_table(c)
+    except InputError as e:
+        yield e.args[1], lambda e=e: _raise(e.args[0])
+        return
+    for name, sweep in table.items():
+        for point in sweep["points"]:
+            over = dict(point, seed=c["seed"])
+            yield f"crater.sweeps.{name}", lambda over=over: _scenes.resolve("crater", over)
+        for n in sorted({point["n"] for point in sweep["points"]}):
+            yield f"crater.sweeps.{name}.params.n", lambda n=n: _packing.packing_spec(
+                n, _packing.CRATER_PHI, _packing.CRATER_REGION, "rsa"
             )
+        for point in sweep["points"]:
+            over = dict(point, seed=c["seed"])
+            yield f"crater.sweeps.{name}", (
+                lambda over=over: _fits_bed(_scenes.resolve("crater", over))
+            )
+
+
+def _raise(text):
+    raise InputError(text)
+
+
+# ------------------------------------------------------------------------- the crater sweeps
+
+#: the paper's three scans, config ``crater.sweeps.<param>: [values]`` around crater.point
+CRATER_PARAMS = ("mass_ratio", "radius_ratio", "xi")
+#: merged file of each of them: OUT/crater/{mass,radius,xi}_sweep.nc; a named sweep's is
+#: OUT/crater/{name}_sweep.nc
+SWEEP_FILES = {"mass_ratio": "mass", "radius_ratio": "radius", "xi": "xi"}
+
+
+def crater_sweep_table(c):
+    """Every crater sweep of config section ``c`` (crater): {name: {"vary", "members",
+    "file", "points"}}, each point a dict of every crater parameter the config sets (the
+    crater params, the sweep's params, the point, the value), sorted by the varied value.
+
+    Two forms (config/README.md): ``PARAM: [values]`` (one of CRATER_PARAMS, varied around
+    crater.point, which joins the sweep), or ``NAME: {vary, values, point, params, members}``
+    (its values only; a value may be a mapping that sets several parameters at once, one of
+    them ``vary``).  Raises InputError((text, config key)) on a sweep that makes no sense.
+    """
+    table = {}
+    for name, s in c["sweeps"].items():
+        key = f"crater.sweeps.{name}"
+        if isinstance(s, list):
+            if name not in CRATER_PARAMS:
+                raise InputError(
+                    f"a list sweeps one of {', '.join(CRATER_PARAMS)} around crater.point; "
+                    f"give {name} as {{vary: PARAM, values: [...]}}",
+                    key,
+                )
+            s = {"vary": name, "values": list(s) + [c["point"][name]]}
+        vary = s["vary"]
+        base = dict(c["params"], **c["point"], **s.get("params", {}), **s.get("point", {}))
+        points = {}
+        for v in s["values"]:
+            v = dict(v) if isinstance(v, dict) else {vary: v}
+            if vary not in v:
+                raise InputError(f"the value {v} does not set {vary}, the varied parameter", key)
+            point = dict(base, **{k: float(x) for k, x in v.items()})
+            ident = tuple(sorted((k, num(x)) for k, x in point.items()))
+            points.setdefault(ident, point)
+        members = int(s.get("members", c["members"]))
+        table[name] = {
+            "vary": vary,
+            "members": members,
+            "file": SWEEP_FILES.get(name, name),
+            "points": sorted(points.values(), key=lambda p: float(p[vary])),
+        }
+    return table
+
+
+def crater_point_dir(point, members):
+    """OUT-relative folder of one crater point: mass_ratio~/radius_ratio~/xi~ (always), then
+    key~value for every parameter that differs from crater.params (and members~K when the
+    point's member count is not crater.members), keys sorted."""
+    c = config["crater"]
+    base = dict(c["params"], members=c["members"])
+    parts = [f"{k}~{num(point[k])}" for k in CRATER_PARAMS]
+    extra = dict(point, members=members)
+    for k in sorted(extra):
+        if k not in CRATER_PARAMS and (k not in base or num(base[k]) != num(extra[k])):
+            parts.append(f"{k}~{num(extra[k])}")
+    return posixpath.join("crater", *parts)
+
+
+def crater_point_of(wildcards):
+    """(point params, members) of the point whose folder the wildcards name (the inverse of
+    crater_point_dir)."""
+    c = config["crater"]
+    point = dict(c["params"], **{k: float(wildcards[k]) for k in CRATER_PARAMS})
+    members = int(c["members"])
+    for part in wildcards.extra.split(posixpath.sep)[1:]:
+        k, _, v = part.partition("~")
+        if k == "members":
+            members = int(v)
+        else:
+            point[k] = float(v)
+    return point, members
+
+
+def crater_sweep(name):
+    return CRATER_SWEEPS[name]
+
+
+def crater_point_files(name):
+    """The point files of one sweep."""
+    sw = crater_sweep(name)
+    return [out(f"{crater_point_dir(p, sw['members'])}/members.nc") for p in sw["points"]]
+
+
+def crater_bed_of(member, n=None):
+    """Cached bed of crater member ``member`` (at n bed disks, default crater.params.n), made
+    by rule crater_beds.  Member k of every sweep point at that n falls into the same bed."""
+    c = config["crater"]
+    n = _scenes.resolve("crater", c["params"])["n"] if n is None else int(n)
+    return str(_scenes.crater_bed_file(n, c["seed"], int(member)))
+
+
+def crater_beds_of_point(wildcards):
+    point, members = crater_point_of(wildcards)
+    n = _scenes.resolve("crater", point)["n"]
+    return [crater_bed_of(m, n) for m in range(members)]
+
+
+def crater_beds_all():
+    """Every bed any crater job reads: rule crater_beds makes them in one job."""
+    beds = {crater_bed_of(config["crater"]["animation"]["member"])}
+    for sw in CRATER_SWEEPS.values():
+        for n in {_scenes.resolve("crater", p)["n"] for p in sw["points"]}:
+            beds |= {crater_bed_of(m, n) for m in range(sw["members"])}
+    return sorted(beds)
 
 
 def _fits_box(p):
@@ -201,11 +339,11 @@ NUMBA_FLAG = f"{OUT}/numba.flag"
 # A number in a file name: digits, a point, an exponent (as num() writes it).
 NUMBER = r"[0-9]+(\.[0-9]+)?(e-?[0-9]+)?"
 
-CRATER_PARAMS = ("mass_ratio", "radius_ratio", "xi")
-#: merged file of each crater sweep: OUT/crater/{name}_sweep.nc
-SWEEP_FILES = {"mass_ratio": "mass", "radius_ratio": "radius", "xi": "xi"}
-SWEEP_PARAM = {v: k for k, v in SWEEP_FILES.items()}
-CRATER_POINT = "crater/mass_ratio~{mass_ratio}/radius_ratio~{radius_ratio}/xi~{xi}"
+CRATER_SWEEPS = crater_sweep_table(config["crater"])
+#: sweep name of each merged file stem (mass -> mass_ratio, ..., a named sweep -> itself)
+SWEEP_OF_FILE = {sw["file"]: name for name, sw in CRATER_SWEEPS.items()}
+#: a crater point's folder, its extra key~value parts in the wildcard ``extra``
+CRATER_POINT = "crater/mass_ratio~{mass_ratio}/radius_ratio~{radius_ratio}/xi~{xi}{extra}"
 
 
 wildcard_constraints:
@@ -213,6 +351,7 @@ wildcard_constraints:
     mass_ratio=NUMBER,
     radius_ratio=NUMBER,
     xi=NUMBER,
+    extra=rf"(/[a-z_]+~{NUMBER})*",
 
 
 def out(path):
@@ -228,17 +367,6 @@ def logfile(path):
 def figure(name):
     """The files of one figure, one per config format."""
     return [f"{FIGURES}/{name}.{ext}" for ext in config["formats"]]
-
-
-def num(v):
-    """A number as it appears in file names and on the scenes' command line: the shortest
-    decimal that reads back as the same float, without a trailing ".0" (25, 0.5, 1e-05)."""
-    v = float(v)
-    if not math.isfinite(v):
-        raise ValueError(f"not a finite number: {v}")
-    if v == int(v) and abs(v) < 1e15:
-        return str(int(v))
-    return repr(v)
 
 
 def scene_sets(**values):
@@ -258,11 +386,19 @@ def members(experiment):
     return range(config[experiment]["members"])
 
 
-def experiment_sets(experiment, member, **values):
-    """The ``--set`` arguments of one member of an experiment: its config params, the
-    experiment's seed, the member index and ``values`` (sweep parameters)."""
+def member_range(k):
+    """``--members`` of engine.scenes.batch for members 0 .. k-1."""
+    return f"0:{int(k)}"
+
+
+def experiment_sets(experiment, member=None, **values):
+    """The ``--set`` arguments of an experiment's point: its config params, the experiment's
+    seed, ``values`` (sweep parameters) and, for one member alone, the member index."""
     c = config[experiment]
-    return scene_sets(**c["params"], **values, seed=c["seed"], member=int(member))
+    sets = dict(c["params"], **values, seed=c["seed"])
+    if member is not None:
+        sets["member"] = int(member)
+    return scene_sets(**sets)
 
 
 # ------------------------------------------------------------------------- scattering
@@ -278,47 +414,12 @@ def impact_parameters():
     return [float(f"{x:.12g}") for x in b]  # 0.002525, not 0.0025250000000000003
 
 
-# ------------------------------------------------------------------------- the crater sweeps
-
-
-def crater_sweep_values(sweep):
-    """The values of one crater sweep: the config's list and the paper's point, sorted."""
-    c = config["crater"]
-    return sorted({float(v) for v in c["sweeps"][sweep]} | {float(c["point"][sweep])})
-
-
-def crater_sweep_points(sweep):
-    """The sweep points of one crater sweep: the paper's point with one parameter varied, as
-    dicts {mass_ratio, radius_ratio, xi} of file-name strings."""
-    point = {k: num(v) for k, v in config["crater"]["point"].items()}
-    return [dict(point, **{sweep: num(v)}) for v in crater_sweep_values(sweep)]
-
-
-def crater_member_files(sweep):
-    return [
-        out(f"{CRATER_POINT}/member_{{member}}.nc").format(member=m, **p)
-        for p in crater_sweep_points(sweep)
-        for m in members("crater")
-    ]
-
-
-def crater_bed_of(member):
-    """Cached bed of crater member ``member``, made by packings.smk.  Every sweep point of a
-    member falls into the same bed."""
-    c = config["crater"]
-    n = _scenes.resolve("crater", c["params"])["n"]
-    return str(_scenes.crater_bed_file(n, c["seed"], int(member)))
-
-
-def crater_bed(wildcards):
-    return crater_bed_of(wildcards.member)
-
-
 # ------------------------------------------------------------------------- targets
 
 
 def crater_sweeps():
-    return [s for s in CRATER_PARAMS if s in config["crater"]["sweeps"]]
+    """The paper's scans the config runs (of CRATER_PARAMS; figure 6's panels)."""
+    return [s for s in CRATER_PARAMS if s in CRATER_SWEEPS]
 
 
 def merged_datasets():
@@ -327,7 +428,7 @@ def merged_datasets():
         f"{OUT}/gas/gas.nc",
         f"{OUT}/mixture/mixture.nc",
         f"{OUT}/energy_decay/energy_decay.nc",
-    ] + [f"{OUT}/crater/{SWEEP_FILES[s]}_sweep.nc" for s in crater_sweeps()]
+    ] + [f"{OUT}/crater/{sw['file']}_sweep.nc" for sw in CRATER_SWEEPS.values()]
 
 
 FIGURE_NAMES = [

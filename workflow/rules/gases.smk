@@ -1,90 +1,69 @@
-"""Figures 2-4: the gas and the mixture (one job per ensemble member, merged along member)
-and the energy decay of the mixture (one job per xi and member, merged along xi and member)."""
+"""Figures 2-4: the gas and the mixture (one job each runs every ensemble member in one
+process, engine.scenes.batch, into the merged file) and the energy decay of the mixture (one
+job per xi with all its members, merged along xi)."""
 
 
-rule gas_member:
+rule ensemble:
     input:
         flag=NUMBA_FLAG,
         engine=SIMULATION_SOURCES,
-    output:
-        out("{experiment}/member_{member}.nc"),
-    log:
-        logfile("{experiment}/member_{member}.log"),
-    wildcard_constraints:
-        experiment="gas|mixture",
-    params:
-        sets=lambda wildcards: experiment_sets(wildcards.experiment, wildcards.member),
-    group:
-        "gases"
-    resources:
-        runtime=5,
-        mem_mb=500,
-    conda:
-        "../envs/hardisks.yaml"
-    shell:
-        "python -m engine scene {wildcards.experiment} {params.sets} --out {output} > {log} 2>&1"
-
-
-rule energy_decay_member:
-    input:
-        flag=NUMBA_FLAG,
-        engine=SIMULATION_SOURCES,
-    output:
-        out("energy_decay/xi~{xi}/member_{member}.nc"),
-    log:
-        logfile("energy_decay/xi~{xi}/member_{member}.log"),
-    params:
-        sets=lambda wildcards: experiment_sets(
-            "energy_decay", wildcards.member, xi=float(wildcards.xi)
-        ),
-    group:
-        "gases"
-    resources:
-        runtime=10,
-        mem_mb=500,
-    conda:
-        "../envs/hardisks.yaml"
-    shell:
-        "python -m engine scene energy_decay {params.sets} --out {output} > {log} 2>&1"
-
-
-rule merge_members:
-    input:
-        lambda wildcards: expand(
-            out("{experiment}/member_{member}.nc"),
-            experiment=wildcards.experiment,
-            member=members(wildcards.experiment),
-        ),
     output:
         out("{experiment}/{experiment}.nc"),
     log:
-        logfile("{experiment}/merge.log"),
+        logfile("{experiment}/members.log"),
     wildcard_constraints:
         experiment="gas|mixture",
     params:
-        dims=["member"],
+        members=lambda wildcards: member_range(config[wildcards.experiment]["members"]),
+        sets=lambda wildcards: experiment_sets(wildcards.experiment),
+    group:
+        "gases"
     resources:
-        runtime=5,
+        runtime=lambda wildcards: 2 + config[wildcards.experiment]["members"] // 10,
         mem_mb=1000,
     conda:
         "../envs/hardisks.yaml"
-    script:
-        "../scripts/merge.py"
+    shell:
+        "python -m engine.scenes.batch {wildcards.experiment} --members {params.members} "
+        "{params.sets} --out {output} > {log} 2>&1"
+
+
+rule energy_decay_point:
+    input:
+        flag=NUMBA_FLAG,
+        engine=SIMULATION_SOURCES,
+    output:
+        out("energy_decay/xi~{xi}/members.nc"),
+    log:
+        logfile("energy_decay/xi~{xi}/members.log"),
+    params:
+        members=member_range(config["energy_decay"]["members"]),
+        sets=lambda wildcards: experiment_sets("energy_decay", xi=float(wildcards.xi)),
+    group:
+        "gases"
+    resources:
+        runtime=lambda wildcards: 2 + config["energy_decay"]["members"] // 5,
+        mem_mb=1000,
+    conda:
+        "../envs/hardisks.yaml"
+    shell:
+        "python -m engine.scenes.batch energy_decay --members {params.members} {params.sets} "
+        "--out {output} > {log} 2>&1"
 
 
 rule merge_energy_decay:
     input:
         expand(
-            out("energy_decay/xi~{xi}/member_{member}.nc"),
+            out("energy_decay/xi~{xi}/members.nc"),
             xi=[num(x) for x in config["energy_decay"]["xi"]],
-            member=members("energy_decay"),
         ),
     output:
         f"{OUT}/energy_decay/energy_decay.nc",
     log:
         f"{LOGS}/energy_decay/merge.log",
     params:
-        dims=["xi", "member"],
+        dims=["xi"],
+        points=True,
     resources:
         runtime=5,
         mem_mb=1000,

@@ -1,10 +1,13 @@
 """The packing cache: ``results/packings/<name>.nc``, each made by ``python -m engine pack``.
 
-Other rules ask for a packing by its file name, built with engine.packing: rule
-``crater_member`` (crater.smk) takes ``bed=crater_bed``, which common.smk makes with
+Other rules ask for a packing by its file name, built with engine.packing: the crater
+rules (crater.smk) take their beds from common.smk's ``crater_bed_of``, which is
 ``engine.scenes.crater_bed_file`` (= ``engine.packing.crater_bed_path``), e.g.
 ``results/packings/n1000_phi0.5_region0-1-0-0.5_rsa_seed1.nc``; any other packing is
 ``engine.packing.packing_path("results/packings", n, phi, region, method, seed, **options)``.
+
+Every crater bed the config needs is made by one job, rule ``crater_beds`` (a bed takes
+~0.02 s, a process start ~1 s); rule ``packing`` makes any other single packing.
 The name says everything that made the file, and engine.packing.pack_cli_args reads it back
 into the arguments of ``pack``, so this one rule makes every name those functions produce
 (a name not in canonical form is refused when the job is planned).
@@ -44,3 +47,22 @@ rule packing:
         "../envs/hardisks.yaml"
     shell:
         "python -m engine pack {params.args} --time-budget {params.budget} > {log} 2>&1"
+
+
+ruleorder: crater_beds > packing
+
+
+rule crater_beds:
+    input:
+        flag=rules.warm_numba.output,
+    output:
+        crater_beds_all(),
+    log:
+        f"{LOGS}/packings/crater_beds.log",
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    conda:
+        "../envs/hardisks.yaml"
+    script:
+        "../scripts/make_packings.py"

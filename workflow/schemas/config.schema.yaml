@@ -71,6 +71,39 @@ $defs:
     type: array
     minItems: 1
     uniqueItems: true
+  crater_point:
+    type: object
+    additionalProperties: false
+    properties:
+      mass_ratio: {$ref: "#/$defs/positive"}
+      radius_ratio: {$ref: "#/$defs/positive"}
+      xi: {type: number, minimum: 0, exclusiveMaximum: 1}
+      v0: {type: number, not: {const: 0}}
+  crater_sweep:
+    type: object
+    additionalProperties: false
+    required: [vary, values]
+    description: >
+      a named crater sweep: `vary` is the parameter it is merged along; `values` its values,
+      each a number or a mapping of several parameters set together (one of them `vary`),
+      around `point` (overrides of crater.point) with `params` (overrides of crater.params)
+      and `members` beds per point (default crater.members)
+    properties:
+      vary: {enum: [mass_ratio, radius_ratio, xi, v0, n, tc, energy_fraction, xi_wall]}
+      values:
+        type: array
+        minItems: 1
+        items:
+          oneOf:
+            - {type: number}
+            - type: object
+              minProperties: 1
+              additionalProperties: {type: number}
+              propertyNames:
+                enum: [mass_ratio, radius_ratio, xi, v0, n, tc, energy_fraction, xi_wall]
+      point: {$ref: "#/$defs/crater_point"}
+      params: {$ref: "#/$defs/crater_params"}
+      members: {$ref: "#/$defs/members"}
 
 properties:
   outdir:
@@ -82,6 +115,12 @@ properties:
     minItems: 1
     uniqueItems: true
     items: {enum: [png, pdf, svg]}
+  benchmarks:
+    type: boolean
+    default: false
+    description: >
+      give every rule a Snakemake benchmark file, OUT/logs/benchmarks/RULE/....tsv (per-job
+      seconds; benchmarks/bench_pipeline.py sets it)
   reports:
     description: >
       include rule `reports` (reports.smk) in `all`: true or false, or the reports' own
@@ -176,8 +215,12 @@ properties:
           xi: {type: number, minimum: 0, exclusiveMaximum: 1}
       sweeps:
         type: object
-        additionalProperties: false
         minProperties: 1
+        description: >
+          the crater sweeps, by name (config/README.md).  mass_ratio, radius_ratio, xi: a list
+          of values of that parameter around `point` (the paper's scans, merged into
+          crater/{mass,radius,xi}_sweep.nc).  Any other name: a sweep of its own
+          (crater/NAME_sweep.nc), {vary, values, point, params, members}.
         properties:
           mass_ratio:
             allOf: [{$ref: "#/$defs/sweep"}]
@@ -191,6 +234,8 @@ properties:
             allOf: [{$ref: "#/$defs/sweep"}]
             items: {type: number, minimum: 0, exclusiveMaximum: 1}
             description: restitution (below 1, else the energy never falls)
+        propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+        additionalProperties: {$ref: "#/$defs/crater_sweep"}
       animation:
         type: object
         additionalProperties: false
