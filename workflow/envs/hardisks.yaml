@@ -16,4 +16,5 @@ dependencies:
   - pyyaml
   - scipy >=1.11
   - tqdm >=4.66
+  - pygments          # for snakemake --report
   - pip
