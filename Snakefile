@@ -31,6 +31,7 @@ include: "workflow/rules/gases.smk"
 include: "workflow/rules/crater.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/reports.smk"
+include: "workflow/rules/science.smk"
 
 
 # merges and figures are short: on a cluster they run in the main Snakemake process

@@ -198,6 +198,17 @@ MEASURES = {
 }
 
 
+#: axis labels of the crater measures, for the figures (workflow/scripts/fig6*.py)
+AXIS_LABELS = {
+    "crater_size": "crater size (fraction moved > 0.1 r)",
+    "displaced_count": "disks moved > 0.1 r",
+    "crater_depth": "crater depth / r",
+    "crater_width": "crater width / r",
+    "penetration_depth": "penetration depth / r",
+    "stop_time": "stop time / (r/v0)",
+}
+
+
 def crater_measures(x0, y0, x, y, r, x_impact, R, v0, track):
     """Every bed-size-free measure of the module doc as a dict (keys :data:`MEASURES`), from
     the bed disks' initial and final positions (radius r), the projectile's initial x, radius

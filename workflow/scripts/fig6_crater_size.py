@@ -13,23 +13,21 @@ snakemake = globals()["snakemake"]
 
 with logged(snakemake):
     import numpy as np
+    import plotting as P
     import xarray as xr
 
-    import plotting as P
-
-    LABELS = {"mass_ratio": "projectile mass M / m", "radius_ratio": "projectile radius R / r",
-              "xi": "restitution coefficient ξ"}
-    SYMBOLS = {"mass_ratio": "M/m", "radius_ratio": "R/r", "xi": "ξ"}
-    TITLES = {"mass_ratio": "scan across the mass", "radius_ratio": "scan across the radius",
-              "xi": "scan across the restitution"}
-    MEASURES = {
-        "crater_size": "crater size (fraction moved > 0.1 r)",
-        "displaced_count": "disks moved > 0.1 r",
-        "crater_depth": "crater depth / r",
-        "crater_width": "crater width / r",
-        "penetration_depth": "penetration depth / r",
-        "stop_time": "stop time / (r/v0)",
+    LABELS = {
+        "mass_ratio": "projectile mass M / m",
+        "radius_ratio": "projectile radius R / r",
+        "xi": "restitution coefficient ξ",
     }
+    SYMBOLS = {"mass_ratio": "M/m", "radius_ratio": "R/r", "xi": "ξ"}
+    TITLES = {
+        "mass_ratio": "scan across the mass",
+        "radius_ratio": "scan across the radius",
+        "xi": "scan across the restitution",
+    }
+    from engine.theory.crater import AXIS_LABELS as MEASURES
 
     P.setup()
     import matplotlib.pyplot as plt
@@ -38,8 +36,13 @@ with logged(snakemake):
     sweeps = [k for k in SYMBOLS if hasattr(snakemake.input, k)]
     data = {s: xr.load_dataset(getattr(snakemake.input, s)) for s in sweeps}
     measures = [m for m in MEASURES if all(m in ds for ds in data.values())]
-    fig, axes = plt.subplots(len(measures), len(sweeps), figsize=(4.3 * len(sweeps),
-                             2.6 * len(measures) + 0.8), squeeze=False, sharex="col")
+    fig, axes = plt.subplots(
+        len(measures),
+        len(sweeps),
+        figsize=(4.3 * len(sweeps), 2.6 * len(measures) + 0.8),
+        squeeze=False,
+        sharex="col",
+    )
     n_bed = None
     for j, sweep in enumerate(sweeps):
         ds = data[sweep]
@@ -52,12 +55,33 @@ with logged(snakemake):
             err = P.sem(s, axis=1)
             n_members = int(np.isfinite(s).sum(axis=1).min())
             for k in range(s.shape[1]):
-                ax.plot(v, s[:, k], ".", color="0.6", ms=3, alpha=0.6,
-                        label="single runs" if k == 0 else None)
-            ax.errorbar(v, mean, yerr=err, fmt="o-", color="tab:blue", ms=4,
-                        label=f"mean ± s.e. over {n_members} beds")
-            ax.plot(v[at], mean[at], "*", color=P.COLORS["paper"], ms=13, zorder=5,
-                    label="the paper's point (fig. 5)")
+                ax.plot(
+                    v,
+                    s[:, k],
+                    ".",
+                    color="0.6",
+                    ms=3,
+                    alpha=0.6,
+                    label="single runs" if k == 0 else None,
+                )
+            ax.errorbar(
+                v,
+                mean,
+                yerr=err,
+                fmt="o-",
+                color="tab:blue",
+                ms=4,
+                label=f"mean ± s.e. over {n_members} beds",
+            )
+            ax.plot(
+                v[at],
+                mean[at],
+                "*",
+                color=P.COLORS["paper"],
+                ms=13,
+                zorder=5,
+                label="the paper's point (fig. 5)",
+            )
             ax.set_ylabel(MEASURES[m])
             if m == "crater_size":
                 ax.set_ylim(0, min(1.05, np.nanmax(s) * 1.15 + 0.02))
@@ -68,9 +92,12 @@ with logged(snakemake):
             if i == len(measures) - 1:
                 ax.set_xlabel(LABELS[sweep])
         n_bed = int((ds.is_projectile.values.reshape(-1, ds.sizes["particle"])[0] == 0).sum())
-    fig.suptitle(f"Fig. 6: the crater against the projectile's parameters; bed of {n_bed} "
-                 f"disks at φ = 1/2, projectile speed v0 = {ds.attrs.get('v0', np.nan):g} "
-                 f"L/τ, run until {100 * float(ds.attrs.get('energy_fraction', 0.1)):g} % of "
-                 "the energy is left", fontsize=10)
+    fig.suptitle(
+        f"Fig. 6: the crater against the projectile's parameters; bed of {n_bed} "
+        f"disks at φ = 1/2, projectile speed v0 = {ds.attrs.get('v0', np.nan):g} "
+        f"L/τ, run until {100 * float(ds.attrs.get('energy_fraction', 0.1)):g} % of "
+        "the energy is left",
+        fontsize=10,
+    )
     fig.tight_layout(rect=(0, 0, 1, 0.97))
     P.save(fig, snakemake.output)
