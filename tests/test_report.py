@@ -27,8 +27,11 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from test_workflow import _outdir, snakemake
-from test_workflow import project  # noqa: F401  (the fixture: one quick run, in this module)
+from test_workflow import (
+    _outdir,
+    project,  # noqa: F401  (the fixture: one quick run, in this module)
+    snakemake,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 CAPTIONS = ROOT / "workflow" / "report"
@@ -45,29 +48,37 @@ REPORTED = [
     ("figures/fig5_crater_bed.png", "fig5.rst", FIGURES, "Fig. 5: crater bed"),
     ("figures/fig6_crater_size.png", "fig6.rst", FIGURES, "Fig. 6: crater size"),
     ("figures/crater_impact.gif", "crater_gif.rst", FIGURES, "Crater animation"),
-    ("reports/error_vs_runtime.png", "error_vs_runtime_png.rst", REPORTS,
-     "Error against run time"),
-    ("reports/error_vs_runtime.md", "error_vs_runtime_md.rst", REPORTS,
-     "Error against run time"),
+    ("reports/error_vs_runtime.png", "error_vs_runtime_png.rst", REPORTS, "Error against run time"),
+    ("reports/error_vs_runtime.md", "error_vs_runtime_md.rst", REPORTS, "Error against run time"),
     ("reports/stability.md", "stability.rst", REPORTS, "Stability"),
 ]
 #: the report's front page (Snakefile or rule file: ``report: ".../workflow.rst"``)
 DESCRIPTION = "workflow.rst"
 
-CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                  "--no-first-run", "--disable-background-networking",
-                  "--disable-component-update", "--disable-sync",
-                  # timers run in virtual time: the harness's waits take no real time, and
-                  # Chromium returns once the page has been idle (at most 120 s of page time)
-                  "--virtual-time-budget=120000"]
+CHROMIUM_FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    # timers run in virtual time: the harness's waits take no real time, and
+    # Chromium returns once the page has been idle (at most 120 s of page time)
+    "--virtual-time-budget=120000",
+]
 
 
 def chromium():
     exe = shutil.which("chromium") or shutil.which("chromium-browser")
     if exe is None:
-        pytest.fail("Chromium is not installed, and the report test needs a browser to render "
-                    "the report's JavaScript: apt-get install -y chromium (Debian's package; "
-                    ".ci/run installs it)", pytrace=False)
+        pytest.fail(
+            "Chromium is not installed, and the report test needs a browser to render "
+            "the report's JavaScript: apt-get install -y chromium (Debian's package; "
+            ".ci/run installs it)",
+            pytrace=False,
+        )
     return exe
 
 
@@ -77,8 +88,9 @@ def rst_text(path: Path) -> str:
 
 
 def normalized(text: str) -> str:
-    text = text.translate(str.maketrans({"\u2018": "'", "\u2019": "'", "\u201c": '"',
-                                         "\u201d": '"', "\u00a0": " "}))
+    text = text.translate(
+        str.maketrans({"\u2018": "'", "\u2019": "'", "\u201c": '"', "\u201d": '"', "\u00a0": " "})
+    )
     return " ".join(text.split())
 
 
@@ -102,7 +114,7 @@ def browser():
 
 
 @pytest.fixture(scope="module")
-def report(browser, project):
+def report(browser, project):  # noqa: F811  (test_workflow's fixture, imported above)
     """(project copy, report.html, chromium) after the quick run of test_workflow's fixture
     ``project`` (its own run, in this module) and ``snakemake --report``; Chromium is looked
     for first, so that a missing browser fails before the run."""
@@ -117,8 +129,9 @@ def harnessed(report_html: Path, dest: Path) -> Path:
     script = HARNESS.read_text(encoding="utf-8").replace("__TARGETS__", json.dumps(targets))
     page = report_html.read_text(encoding="utf-8")
     end = page.rindex("</body>")
-    dest.write_text(page[:end] + "<script>\n" + script + "\n</script>\n" + page[end:],
-                    encoding="utf-8")
+    dest.write_text(
+        page[:end] + "<script>\n" + script + "\n</script>\n" + page[end:], encoding="utf-8"
+    )
     return dest
 
 
@@ -135,13 +148,15 @@ def browse(exe, page: Path, workdir: Path, *args, timeout=180):
 @pytest.fixture(scope="module")
 def rendered(report, tmp_path_factory):
     """The record the harness left in the DOM after JavaScript ran, and the DOM."""
-    project, out, exe = report
+    _, out, exe = report
     work = tmp_path_factory.mktemp("browser")
     page = harnessed(out, work / "report_test.html")
     dom = browse(exe, page, work, "--dump-dom")
     found = re.findall(r'<pre id="report-test-log"[^>]*>(.*?)</pre>', dom, re.S)
-    assert found, ("the harness left no record in the rendered page (did the report's JavaScript "
-               f"run?); the DOM starts with:\n{dom[:2000]}")
+    assert found, (
+        "the harness left no record in the rendered page (did the report's JavaScript "
+        f"run?); the DOM starts with:\n{dom[:2000]}"
+    )
     record = json.loads(html.unescape(found[-1]))
     assert record["error"] is None, f"clicking through the report failed:\n{record['error']}"
     return record, dom
@@ -153,9 +168,9 @@ def test_every_caption_file_is_used():
 
 
 def test_every_result_is_in_the_report_with_its_caption(report, rendered):
-    project, _, _ = report
+    copy, _, _ = report
     record, _ = rendered
-    outdir = _outdir(project).relative_to(project)
+    outdir = _outdir(copy).relative_to(copy)
     seen = {r["path"]: r for r in record["results"]}
     for rel, caption, category, subcategory in REPORTED:
         path = f"{outdir}/{rel}"
@@ -165,7 +180,8 @@ def test_every_result_is_in_the_report_with_its_caption(report, rendered):
         want = first_sentence(rst_text(CAPTIONS / caption))
         assert want in normalized(r["caption"]), (
             f"the caption of {path} in the rendered page:\n{r['caption']}\n"
-            f"lacks the first sentence of workflow/report/{caption}:\n{want}")
+            f"lacks the first sentence of workflow/report/{caption}:\n{want}"
+        )
         if rel.endswith(".png"):  # displayed in the page
             assert r["shown"] == [Path(rel).name], f"{path}: the page showed {r['shown']}"
         else:  # the report has no viewer for a GIF or markdown: a download of the file
