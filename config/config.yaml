@@ -59,5 +59,18 @@ crater:
     mass_ratio: [1, 2, 4, 7, 10, 15, 20, 30, 40, 50]
     radius_ratio: [1, 2, 3, 4, 7, 10, 13, 16, 20, 24, 27]
     xi: [0.1, 0.3, 0.7, 0.9]
+    # Beyond the paper (figure 6b, workflow/rules/science.smk; README, "The crater beyond the
+    # paper").  The seed's other size, 5000 bed disks: r = (4 pi 5000)^-1/2 = 3.99e-3, the bed
+    # 124 r deep, and R/r up to 30 fits (R < 0.25).
+    n5000_radius:
+      vary: radius_ratio
+      values: [1, 2, 3, 5, 7, 10, 13, 16, 20, 24, 27, 30]
+      params: {n: 5000}
+      members: 12
+    n5000_mass:
+      vary: mass_ratio
+      values: [1, 2, 4, 7, 10, 15, 20, 25, 30, 40, 50, 100]
+      params: {n: 5000}
+      members: 12
   animation: {member: 0, snapshots: 80, fps: 16}   # the GIF: the paper's point
   params: {n: 1000, v0: 5, energy_fraction: 0.1, tc: 1.0e-6}
