@@ -41,7 +41,11 @@ DOCUMENTED = {
         {"mean_collisions", "mean_energy", "mean_energy_all", "species_mass"},
         {"time", "species"},
     ),
-    "crater": ({"x0", "y0", "x", "y", "radius", "is_projectile", "crater_size"}, set()),
+    "crater": (
+        {"x0", "y0", "x", "y", "radius", "is_projectile", "crater_size"}
+        | {"displaced_count", "crater_depth", "crater_width", "penetration_depth", "stop_time"},
+        set(),
+    ),
 }
 CRATER_FRAMES = ({"frame_x", "frame_y"}, {"frame_time"})
 PROVENANCE = {
