@@ -14,30 +14,29 @@ _SWEEPS = globals().get("CRATER_SWEEPS", {})
 SCIENCE_SWEEPS = [s for s in ("n5000_radius", "n5000_mass", "energy_mass") if s in _SWEEPS]
 
 
-def science_curves():
-    """{file stem: {vary, n, fixed_energy}} of every sweep figure 6b draws."""
-    out_ = {}
-    for name, sw in _SWEEPS.items():
-        if name in SCIENCE_SWEEPS or name in ("mass_ratio", "radius_ratio"):
-            pts = sw["points"]
-            out_[sw["file"]] = {
-                "vary": sw["vary"],
-                "n": int(pts[0]["n"]),
-                "fixed_energy": len({float(p["v0"]) for p in pts}) > 1,
-            }
-    return out_
+#: {file stem: {vary, n, fixed_energy}} of every sweep figure 6b draws: the paper's mass and
+#: radius sweeps and the named ones above
+SCIENCE_CURVES = {
+    sw["file"]: {
+        "vary": sw["vary"],
+        "n": int(sw["points"][0]["n"]),
+        "fixed_energy": len({float(p["v0"]) for p in sw["points"]}) > 1,
+    }
+    for name, sw in _SWEEPS.items()
+    if name in SCIENCE_SWEEPS or name in ("mass_ratio", "radius_ratio")
+}
 
 
 rule fig6b_crater_sizes:
     input:
-        sweeps=[out(f"crater/{stem}_sweep.nc") for stem in science_curves()],
+        sweeps=[out(f"crater/{stem}_sweep.nc") for stem in SCIENCE_CURVES],
         plotting=PLOTTING,
     output:
         figure("fig6b_crater_sizes"),
     log:
         f"{LOGS}/figures/fig6b_crater_sizes.log",
     params:
-        curves=science_curves(),
+        curves=SCIENCE_CURVES,
     resources:
         runtime=5,
         mem_mb=1000,
