@@ -208,3 +208,10 @@ def test_screenshot(report, tmp_path_factory):
     if keep:
         shutil.copy2(shot, keep)
     print(f"screenshot: {shot}")
+
+
+def test_readme_shows_the_report_command():
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    pipeline = readme.split("\n## The pipeline\n", 1)[1].split("\n## ", 1)[0]
+    assert "`snakemake --report results/report.html`" in pipeline
+    assert "snakemake --report results/quick/report.html --configfile config/quick.yaml" in pipeline
