@@ -30,7 +30,7 @@ gas:
 
 # Figure 3 (seed 3.3): the same with half the disks (at random) of mass 4 m0; 5 runs.
 mixture:
-  members: 5
+  members: 80           # standard error of <E> per species <= 0.005 (config/README.md)
   seed: 2000
   params: {n: 1000, radius: 0.001, v0: 1, mass_ratio: 4, fraction_heavy: 0.5,
            mean_collisions: 50}
@@ -52,7 +52,7 @@ energy_decay:
 # bed (cached by rule packing under results/packings), so the sweeps compare like with like.
 # The projectile must fit between the bed and the lid: R < 0.25, i.e. R/r < 28 at n = 1000.
 crater:
-  members: 8
+  members: 100          # beds per point: standard error of the crater size <= 0.003
   seed: 0
   point: {mass_ratio: 25, radius_ratio: 5, xi: 0.5}
   sweeps:
