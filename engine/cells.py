@@ -64,10 +64,12 @@ def plan_grid(radius, box_width, box_height, boundary, cell_factor=None, use_gri
     if not alpha > 0:
         raise InputError(f"cell_factor must be positive, got {cell_factor}")
     if use_grid is None:
-        use_grid = boundary == "periodic" or (boundary == "walls" and n > NO_GRID_MAX)
+        use_grid = boundary in ("periodic", "periodic_x") or (
+            boundary == "walls" and n > NO_GRID_MAX
+        )
     if boundary == "open" and use_grid:
         raise InputError("an open (unbounded) system has no box to lay a grid on")
-    if boundary == "periodic" and not use_grid:
+    if boundary in ("periodic", "periodic_x") and not use_grid:
         raise InputError("a periodic box needs the cell grid")
     if not use_grid:
         return False, 1, 1, np.zeros(n, np.bool_)
@@ -89,8 +91,15 @@ def plan_grid(radius, box_width, box_height, boundary, cell_factor=None, use_gri
         # a periodic grid needs 3 cells per side (else a neighbour is its own image); few
         # disks would ask for wider cells, but any width down to d_small is correct
         w = max(min(w, box_width / 3.0, box_height / 3.0), d_small * (1.0 + 1e-9))
+    if boundary == "periodic_x":  # 3 cells across the periodic side
+        w = max(min(w, box_width / 3.0), d_small * (1.0 + 1e-9))
     nx = max(1, int(box_width // w))
     ny = max(1, int(box_height // w))
+    if boundary == "periodic_x" and nx < 3:
+        raise InputError(
+            f"box {box_width:g} wide is too narrow for disks of diameter {d_small:g}: a box "
+            f"periodic in x must be at least 3 diameters wide"
+        )
     if boundary == "periodic" and (nx < 3 or ny < 3):
         raise InputError(
             f"periodic box {box_width:g} x {box_height:g} is too small for disks "
@@ -220,19 +229,21 @@ def plan_cells(region, dmax, n):
 
 
 @njit(cache=True, inline="always")
-def _q(x, y, r, i, j, W, H, periodic):
-    """(d_ij / σ_ij)², with the nearest periodic image when ``periodic``."""
+def _q(x, y, r, i, j, W, H, periodic, periodic_y):
+    """(d_ij / σ_ij)², with the nearest periodic image in x when ``periodic`` and in y when
+    ``periodic_y`` too."""
     dx = x[j] - x[i]
     dy = y[j] - y[i]
     if periodic:
         dx -= W * np.round(dx / W)
-        dy -= H * np.round(dy / H)
+        if periodic_y:
+            dy -= H * np.round(dy / H)
     s = r[i] + r[j]
     return (dx * dx + dy * dy) / (s * s)
 
 
 @njit(cache=True)
-def _search(x, y, r, large, x0, y0, W, H, periodic, nx, ny, qmax, out_i, out_j):
+def _search(x, y, r, large, x0, y0, W, H, periodic, periodic_y, nx, ny, qmax, out_i, out_j):
     """Every pair of neighbouring small disks, and every large disk against every disk.
 
     Returns (i, j, q) of the pair with the smallest q = (d/σ)² (−1, −1, inf if none was
@@ -268,17 +279,20 @@ def _search(x, y, r, large, x0, y0, W, H, periodic, nx, ny, qmax, out_i, out_j):
                 gx = cx + ox
                 gy = cy + oy
                 if periodic:
-                    if (ox != 0 and nx == 1) or (oy != 0 and ny == 1):
+                    if (ox != 0 and nx == 1) or (oy != 0 and ny == 1 and periodic_y):
                         continue
                     gx %= nx
-                    gy %= ny
+                    if periodic_y:
+                        gy %= ny
+                    elif gy >= ny:
+                        continue
                 elif gx < 0 or gx >= nx or gy >= ny:
                     continue
                 g = gx + nx * gy
                 for a in range(start[c], start[c + 1]):
                     lo = a + 1 if k == 0 else start[g]
                     for b in range(lo, start[g + 1]):
-                        q = _q(px, py, pr, a, b, W, H, periodic)
+                        q = _q(px, py, pr, a, b, W, H, periodic, periodic_y)
                         if q < best:
                             best = q
                             bi = a
@@ -297,7 +311,7 @@ def _search(x, y, r, large, x0, y0, W, H, periodic, nx, ny, qmax, out_i, out_j):
         for j in range(n):
             if j == i or (large[j] and j < i):
                 continue
-            q = _q(x, y, r, i, j, W, H, periodic)
+            q = _q(x, y, r, i, j, W, H, periodic, periodic_y)
             if q < best:
                 best = q
                 bi = min(i, j)
@@ -321,16 +335,19 @@ def _prepare(x, y, radius, region, periodic):
     n_small = int((~large).sum())
     dmax = 2.0 * float(radius[~large].max()) if n_small else 0.0
     _, _, nx, ny = plan_cells(region, dmax, max(n_small, 1))
+    periodic_y = periodic != "x" and bool(periodic)
     if periodic:  # fewer than 3 cells along a periodic side: a neighbour is its own image
         nx = nx if nx >= 3 else 1
-        ny = ny if ny >= 3 else 1
-    return x, y, radius, large, x0, y0, x1 - x0, y1 - y0, bool(periodic), nx, ny
+        if periodic_y:
+            ny = ny if ny >= 3 else 1
+    return x, y, radius, large, x0, y0, x1 - x0, y1 - y0, bool(periodic), periodic_y, nx, ny
 
 
 def closest_pair(x, y, radius, region, periodic=False):
     """(i, j, min d_ij / (r_i + r_j)) over the pairs of neighbouring disks (i < j), or
     (−1, −1, inf) when no two disks are within a cell of each other.  ``region`` is
-    (XA, XB, YC, YD), for a periodic box (0, W, 0, H)."""
+    (XA, XB, YC, YD), for a periodic box (0, W, 0, H); ``periodic`` True (both sides), "x"
+    (periodic in x only) or False, here and below."""
     args = _prepare(x, y, radius, region, periodic)
     none = np.empty(0, np.int64)
     i, j, q, _ = _search(*args, 0.0, none, none)
@@ -359,7 +376,8 @@ def overlap_depth(x, y, r, i, j, W, H, periodic):
     dy = y[j] - y[i]
     if periodic:
         dx -= W * np.round(dx / W)
-        dy -= H * np.round(dy / H)
+        if periodic != "x":
+            dy -= H * np.round(dy / H)
     s = r[i] + r[j]
     return (s - np.hypot(dx, dy)) / s
 
@@ -374,7 +392,8 @@ def first_overlap(x, y, radius, W, H, periodic, tol):
     i, j, ratio = closest_pair(x, y, radius, (0.0, float(W), 0.0, float(H)), periodic)
     if i < 0 or not ratio < 1.0 - tol:
         return -1, -1, 0.0
-    return i, j, float(overlap_depth(x, y, radius, i, j, float(W), float(H), bool(periodic)))
+    periodic = periodic if periodic == "x" else bool(periodic)
+    return i, j, float(overlap_depth(x, y, radius, i, j, float(W), float(H), periodic))
 
 
 def outside(x, y, radius, region, tol):

@@ -45,14 +45,22 @@ from numba import njit
 from .cells import cell_of, list_insert, list_remove
 from .collide import pair_rule, restitution, wall_rule
 from .eventqueue import heap_build, heap_update
-from .predict import INF, cross_time_1d, pair_time, wall_time_1d
+from .predict import (
+    INF,
+    cross_time_1d,
+    cross_time_gravity,
+    floor_ceiling_time,
+    pair_time,
+    wall_time_1d,
+)
 
 X, Y, VX, VY, TREF, R, M, TLAST = range(8)
 PT, WT, CT = range(3)
 CNT, PJ, PC, WK, CD, CELL, LASTP, BURST, COLL, LARGE, CX, CY = range(12)
 NXT, PRV = range(2)
 
-WALLS, PERIODIC, OPEN = 0, 1, 2
+#: PERIODIC_X: periodic in x, walls at y = 0 and y = H (the box of a bed under gravity)
+WALLS, PERIODIC, OPEN, PERIODIC_X = 0, 1, 2, 3
 R_TIME, R_CHUNK, R_PAIRS, R_ENERGY, R_NOEVENTS, R_COLLAPSE = range(6)
 REASONS = {
     R_TIME: "time",
@@ -79,6 +87,7 @@ PAR_NAMES = (
     "tc",  # P_TC, TC model contact time (0: off)
     "collapse_gap",  # P_GAP, absolute time (see engine.tolerances)
     "small_radius_max",  # P_RSMAX, the largest radius in the cell lists
+    "gravity",  # P_G, g >= 0 along -y (0: straight lines, the loop's g = 0 branches)
 )
 IPAR_NAMES = (
     "boundary",  # Q_BOUNDARY: WALLS, PERIODIC or OPEN
@@ -87,7 +96,7 @@ IPAR_NAMES = (
     "ny",  # Q_NY
     "collapse_count",  # Q_BURST
 )
-P_W, P_H, P_WX, P_WY, P_XI, P_XIW, P_TC, P_GAP, P_RSMAX = range(len(PAR_NAMES))
+P_W, P_H, P_WX, P_WY, P_XI, P_XIW, P_TC, P_GAP, P_RSMAX, P_G = range(len(PAR_NAMES))
 Q_BOUNDARY, Q_GRID, Q_NX, Q_NY, Q_BURST = range(len(IPAR_NAMES))
 
 
@@ -113,13 +122,21 @@ def allocate(n, ncell):
 
 
 @njit(cache=True, inline="always")
-def _pair_at(i, j, t, sx, sy, best, D, K):
+def _pair_at(i, j, t, sx, sy, best, g, D, K):
     """Absolute time of the next contact of i (TREF[i] == t) and the image j + (sx, sy), if
-    it comes before ``best``; else inf."""
+    it comes before ``best``; else inf.  ``g``: gravity (j's position and velocity at t on
+    its parabola)."""
     dtj = t - D[j, TREF]
     dx = D[j, X] + D[j, VX] * dtj + sx - D[i, X]
-    dy = D[j, Y] + D[j, VY] * dtj + sy - D[i, Y]
-    dt = pair_time(dx, dy, D[j, VX] - D[i, VX], D[j, VY] - D[i, VY], D[i, R] + D[j, R], best - t)
+    if g == 0.0:
+        dy = D[j, Y] + D[j, VY] * dtj + sy - D[i, Y]
+        dvy = D[j, VY] - D[i, VY]
+    else:
+        # j on its parabola at the common time t (i is there already): the relative motion
+        # from t on is a straight line, uniform gravity cancels in it
+        dy = D[j, Y] + (D[j, VY] - 0.5 * g * dtj) * dtj + sy - D[i, Y]
+        dvy = (D[j, VY] - g * dtj) - D[i, VY]
+    dt = pair_time(dx, dy, D[j, VX] - D[i, VX], dvy, D[i, R] + D[j, R], best - t)
     if dt == 0.0 and K[i, LASTP] == j and K[j, LASTP] == i:
         return INF
     return t + dt
@@ -131,10 +148,12 @@ def _scan_block(i, cx0, cx1, cy0, cy1, t, best, bj, par, ipar, head, LNK, D, K):
     nx = ipar[Q_NX]
     ny = ipar[Q_NY]
     periodic = ipar[Q_BOUNDARY] == PERIODIC
+    periodic_x = periodic or ipar[Q_BOUNDARY] == PERIODIC_X
+    g = par[P_G]
     for gx in range(cx0, cx1 + 1):
         kx = 0
         if gx < 0 or gx >= nx:
-            if not periodic:
+            if not periodic_x:
                 continue
             kx = gx // nx
         for gy in range(cy0, cy1 + 1):
@@ -148,7 +167,7 @@ def _scan_block(i, cx0, cx1, cy0, cy1, t, best, bj, par, ipar, head, LNK, D, K):
             sy = ky * par[P_H]
             while j >= 0:
                 if j != i:
-                    tj = _pair_at(i, j, t, sx, sy, best, D, K)
+                    tj = _pair_at(i, j, t, sx, sy, best, g, D, K)
                     if tj < best:
                         best = tj
                         bj = j
@@ -159,17 +178,20 @@ def _scan_block(i, cx0, cx1, cy0, cy1, t, best, bj, par, ipar, head, LNK, D, K):
 @njit(cache=True, inline="always")
 def _scan_large(i, t, best, bj, large, par, ipar, D, K):
     periodic = ipar[Q_BOUNDARY] == PERIODIC
+    periodic_x = ipar[Q_BOUNDARY] == PERIODIC_X
+    g = par[P_G]
     for k in range(large.shape[0]):
         j = large[k]
         if j == i:
             continue
         sx = 0.0
         sy = 0.0
-        if periodic:
-            dtj = t - D[j, TREF]
+        dtj = t - D[j, TREF]
+        if periodic or periodic_x:
             sx = -par[P_W] * np.round((D[j, X] + D[j, VX] * dtj - D[i, X]) / par[P_W])
+        if periodic:
             sy = -par[P_H] * np.round((D[j, Y] + D[j, VY] * dtj - D[i, Y]) / par[P_H])
-        tj = _pair_at(i, j, t, sx, sy, best, D, K)
+        tj = _pair_at(i, j, t, sx, sy, best, g, D, K)
         if tj < best:
             best = tj
             bj = j
@@ -212,11 +234,17 @@ def _predict(i, t, full, cdir, par, ipar, head, large, D, EV, K, LNK):
         best, bj = _scan_block(i, x0, x1, y0, y1, t, best, bj, par, ipar, head, LNK, D, K)
         best, bj = _scan_large(i, t, best, bj, large, par, ipar, D, K)
         tx, sx = cross_time_1d(D[i, X], D[i, VX], cx, par[P_WX])
-        ty, sy = cross_time_1d(D[i, Y], D[i, VY], cy, par[P_WY])
+        if par[P_G] == 0.0:
+            ty, sy = cross_time_1d(D[i, Y], D[i, VY], cy, par[P_WY])
+        else:
+            ty, sy = cross_time_gravity(D[i, Y], D[i, VY], par[P_G], cy, par[P_WY])
         if ipar[Q_BOUNDARY] == WALLS:
             # the outer cells have no boundary to cross: the wall comes first
             if (sx > 0 and cx == nx - 1) or (sx < 0 and cx == 0):
                 tx = INF
+            if (sy > 0 and cy == ny - 1) or (sy < 0 and cy == 0):
+                ty = INF
+        elif ipar[Q_BOUNDARY] == PERIODIC_X:
             if (sy > 0 and cy == ny - 1) or (sy < 0 and cy == 0):
                 ty = INF
         if tx <= ty:
@@ -230,7 +258,7 @@ def _predict(i, t, full, cdir, par, ipar, head, large, D, EV, K, LNK):
         bj = -1
         for j in range(D.shape[0]):
             if j != i:
-                tj = _pair_at(i, j, t, 0.0, 0.0, best, D, K)
+                tj = _pair_at(i, j, t, 0.0, 0.0, best, par[P_G], D, K)
                 if tj < best:
                     best = tj
                     bj = j
@@ -240,9 +268,15 @@ def _predict(i, t, full, cdir, par, ipar, head, large, D, EV, K, LNK):
     K[i, PC] = K[bj, CNT] if bj >= 0 else 0
     if not full:
         pass  # a crossing leaves the velocity, hence the wall hit, as it was
-    elif ipar[Q_BOUNDARY] == WALLS:
-        tx, sx = wall_time_1d(D[i, X], D[i, VX], D[i, R], 0.0, par[P_W])
-        ty, sy = wall_time_1d(D[i, Y], D[i, VY], D[i, R], 0.0, par[P_H])
+    elif ipar[Q_BOUNDARY] == WALLS or ipar[Q_BOUNDARY] == PERIODIC_X:
+        if ipar[Q_BOUNDARY] == WALLS:
+            tx, sx = wall_time_1d(D[i, X], D[i, VX], D[i, R], 0.0, par[P_W])
+        else:
+            tx, sx = INF, 0
+        if par[P_G] == 0.0:
+            ty, sy = wall_time_1d(D[i, Y], D[i, VY], D[i, R], 0.0, par[P_H])
+        else:
+            ty, sy = floor_ceiling_time(D[i, Y], D[i, VY], D[i, R], par[P_G], 0.0, par[P_H])
         if tx <= ty:
             EV[i, WT] = t + tx
             K[i, WK] = sx
@@ -296,22 +330,29 @@ def _burst(k, t, gap, nburst, D, K):
 
 
 @njit(cache=True, inline="always")
-def _move(k, t, D):
-    """Bring disk k to time t on its own clock."""
+def _move(k, t, g, D):
+    """Bring disk k to time t on its own clock (on its parabola when g > 0)."""
     D[k, X] += D[k, VX] * (t - D[k, TREF])
-    D[k, Y] += D[k, VY] * (t - D[k, TREF])
+    if g == 0.0:
+        D[k, Y] += D[k, VY] * (t - D[k, TREF])
+    else:
+        tau = t - D[k, TREF]
+        D[k, Y] += (D[k, VY] - 0.5 * g * tau) * tau
+        D[k, VY] -= g * tau
     D[k, TREF] = t
 
 
 @njit(cache=True, inline="always")
 def _pair_event(i, j, t, energy, e_target, par, ipar, D, K, ctr, fst):
     """Collide i with j at t (both moved there); return (energy, stop code or -1)."""
-    _move(j, t, D)
+    _move(j, t, par[P_G], D)
     dx = D[j, X] - D[i, X]
     dy = D[j, Y] - D[i, Y]
     if ipar[Q_BOUNDARY] == PERIODIC:
         dx -= par[P_W] * np.round(dx / par[P_W])
         dy -= par[P_H] * np.round(dy / par[P_H])
+    elif ipar[Q_BOUNDARY] == PERIODIC_X:
+        dx -= par[P_W] * np.round(dx / par[P_W])
     e = restitution(t, D[i, TLAST], D[j, TLAST], par[P_XI], par[P_TC])
     vxi, vyi, vxj, vyj, de = pair_rule(
         dx, dy, D[i, VX], D[i, VY], D[j, VX], D[j, VY], D[i, M], D[j, M], e
@@ -454,7 +495,7 @@ def advance(
         i = hd[0]
         done += 1
         fst[F_TIME] = t
-        _move(i, t, D)
+        _move(i, t, par[P_G], D)
         j = -1  # second disk to predict again, if any
         full = True  # full prediction, or only the cells a crossing brought in view
         cdir = 0
@@ -490,10 +531,10 @@ def advance(
 
 
 @njit(cache=True)
-def sync(t, D):
+def sync(t, g, D):
     """Bring every disk to time t (same trajectories, so pending events stay valid)."""
     for i in range(D.shape[0]):
-        _move(i, t, D)
+        _move(i, t, g, D)
 
 
 @njit(cache=True)

@@ -82,3 +82,72 @@ def cross_time_1d(x, v, cell, width):
         t = (cell * width - x) / v
         return (t if t > 0.0 else 0.0), -1
     return INF, 0
+
+
+# ============================================================================= gravity
+#
+# Uniform gravity g > 0 along −y: y(τ) = y + v τ − g τ²/2.  Reaching a level a distance h
+# above (below) the centre is a quadratic; each root is written in the form without
+# cancellation (the sign of v decides which):
+#
+#   below, h ≥ 0:   τ = 2h/(√(v² + 2gh) − v)  for v < 0,   (v + √(v² + 2gh))/g  for v ≥ 0
+#   above, h ≥ 0:   reached only if v > 0 and v² ≥ 2gh:   τ = 2h/(v + √(v² − 2gh))
+#
+# (engine.md, Gravity).  A disk turns back at v²/2g above its centre, possibly before the
+# top of its cell or the ceiling.
+
+
+@njit(cache=True, inline="always")
+def _fall_time(h, v, g):
+    """Delay until a centre moving at v under gravity g first drops by h (h > 0)."""
+    s = math.sqrt(v * v + 2.0 * g * h)
+    if v < 0.0:
+        return 2.0 * h / (s - v)
+    return (v + s) / g
+
+
+@njit(cache=True, inline="always")
+def _rise_time(h, v, g):
+    """Delay until a centre moving at v under gravity g rises by h (h > 0), inf if it turns
+    back first."""
+    if v <= 0.0:
+        return INF
+    d = v * v - 2.0 * g * h
+    if d < 0.0:
+        return INF
+    return 2.0 * h / (v + math.sqrt(d))
+
+
+@njit(cache=True, inline="always")
+def _leave_band(y, v, g, bottom, top):
+    """Delay until a centre at y moving at v under gravity g reaches ``top`` (if it gets there
+    before turning back) or else ``bottom``: (delay, 1 top or 0 bottom).  A centre at or past
+    a level it moves towards reaches it now."""
+    ht = top - y
+    if v > 0.0:
+        if ht <= 0.0:
+            return 0.0, 1
+        t = _rise_time(ht, v, g)
+        if t < INF:
+            return t, 1
+    hb = y - bottom
+    if hb <= 0.0:
+        if v <= 0.0:
+            return 0.0, 0
+        return 2.0 * v / g, 0  # leaves the level and falls back to it
+    return _fall_time(hb, v, g), 0
+
+
+@njit(cache=True, inline="always")
+def floor_ceiling_time(y, v, r, g, lo, hi):
+    """Delay until a disk of radius r at height y moving at v under gravity g touches the floor
+    at lo or the ceiling at hi: (delay, side), side 0 floor, 1 ceiling."""
+    return _leave_band(y, v, g, lo + r, hi - r)
+
+
+@njit(cache=True, inline="always")
+def cross_time_gravity(y, v, g, cell, width):
+    """:func:`cross_time_1d` along y under gravity g: (delay, dir), dir +1 through the top of
+    the cell (if the disk gets there before turning back), else −1 through its bottom."""
+    t, up = _leave_band(y, v, g, cell * width, (cell + 1) * width)
+    return t, 2 * up - 1

@@ -42,7 +42,8 @@ class RunResult:
         collisions: pair collisions of each disk in this run (int64, length N).
         events: events processed (pair collisions, wall hits, cell crossings, stale events).
         pp_collisions, wall_collisions, cell_crossings, stale_events: the events by kind.
-        energy_initial, energy_final: kinetic energy Σ ½ m v² at the start and the end.
+        energy_initial, energy_final: energy at the start and the end: kinetic Σ ½ m v², plus
+            the potential Σ m g y under gravity.
         wall_seconds: wall-clock seconds in the event loop (setup included, compilation not).
         compile_seconds: seconds spent compiling or loading numba's cache in this call.
         stop_reason: ``time``, ``mean_collisions``, ``energy_fraction``, ``max_events``,
@@ -231,7 +232,7 @@ def _renumber(loop):
     L.relink(ipar, head, K, LNK)
 
 
-def _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0) -> _Loop:
+def _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0, gravity=0.0) -> _Loop:
     """Lay the grid, fill the loop's arrays and pack the kernel parameters."""
     grid, nx, ny, large_mask = plan_grid(
         state.radius, state.box_width, state.box_height, state.boundary, cell_factor, use_grid
@@ -266,7 +267,13 @@ def _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0) -> _Loop:
         tc=tc,
         collapse_gap=COLLAPSE_GAP * t_scale,
         small_radius_max=float(state.radius[~large_mask].max()),
-        boundary={"walls": L.WALLS, "periodic": L.PERIODIC, "open": L.OPEN}[state.boundary],
+        gravity=gravity,
+        boundary={
+            "walls": L.WALLS,
+            "periodic": L.PERIODIC,
+            "open": L.OPEN,
+            "periodic_x": L.PERIODIC_X,
+        }[state.boundary],
         grid=int(grid),
         nx=nx,
         ny=ny,
@@ -303,6 +310,7 @@ def run(
     use_grid: bool | None = None,
     progress: bool | None = None,
     check: bool = True,
+    gravity: float | None = None,
 ) -> RunResult:
     """Run the event-driven simulation of ``state`` until a stop condition holds.
 
@@ -317,14 +325,25 @@ def run(
     :attr:`RunResult.virial`).  ``progress``: a tqdm bar (rate, ETA) over the stop rule that
     can be measured; by default shown when stderr is a terminal or in Jupyter and off
     otherwise (pipeline jobs), False forces it off.
+
+    ``gravity`` g ≥ 0 along −y (default: the state's ``gravity``; the final state carries the
+    value used): between events each disk follows its parabola; energies (the stop rule
+    ``until_energy_fraction`` included) are then kinetic plus potential Σ m g y.  It needs
+    walls in y (boundary ``walls`` or ``periodic_x``).
     """
+    if gravity is not None and float(gravity) != state.gravity:
+        state = dataclasses.replace(state, gravity=float(gravity))
     xi = float(xi)
     xi_wall = xi if xi_wall is None else float(xi_wall)
     tc = float(tc)
     _check_params(xi, xi_wall, tc)
-    if check:
-        validate(state)
-    energy0 = state.kinetic_energy()
+    if check or state.gravity != 0.0:
+        if not check:  # the gravity/boundary rule is checked even then
+            _check_gravity(state)
+        else:
+            validate(state)
+    g = state.gravity
+    energy0 = state.energy()
     stops = _check_stops(
         state,
         xi,
@@ -337,7 +356,7 @@ def run(
         sample_times,
         energy0,
     )
-    loop = _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0)
+    loop = _build(state, xi, xi_wall, tc, cell_factor, use_grid, energy0, g)
 
     tc0 = _time.perf_counter()
     compiled_before = _compiled()
@@ -364,13 +383,24 @@ def run(
         cell_crossings=int(ctr[L.C_CROSS]),
         stale_events=int(ctr[L.C_STALE]),
         energy_initial=energy0,
-        energy_final=final.kinetic_energy(),
+        energy_final=final.energy(),
         wall_seconds=wall_seconds,
         compile_seconds=compile_seconds,
         stop_reason=reason,
         cells=loop.cells,
         virial=float(fst[L.F_VIRIAL]),
     )
+
+
+def _check_gravity(state):
+    g = state.gravity
+    if not (math.isfinite(g) and g >= 0.0):
+        raise InputError(f"gravity must be a finite number >= 0, got {g}")
+    if g > 0.0 and state.boundary not in ("walls", "periodic_x"):
+        raise InputError(
+            f"gravity needs walls at the bottom and the top (boundary walls or periodic_x), "
+            f"got boundary {state.boundary!r}: in a box periodic in y a disk falls for ever"
+        )
 
 
 def _progress_default() -> bool:
@@ -468,7 +498,7 @@ def _drive(state, loop, stops, on_sample, show, energy0):
     def rebase(tl):
         """Bring every disk to the loop's time tl and make tl the new origin."""
         nonlocal elapsed
-        L.sync(tl, D)
+        L.sync(tl, par[L.P_G], D)
         L.shift(tl, D, EV, hk)
         elapsed += tl
 
@@ -535,20 +565,28 @@ def _snapshot(state, loop, t_abs, t_loop=None) -> State:
     (:func:`engine.loop.sync`), into a copy: the loop's arrays are not touched.
     """
     D, ids = loop.D, loop.ids
+    g = state.gravity
     xs, ys, vxs, vys = (np.empty(state.n) for _ in range(4))
+    vxs[ids] = D[:, L.VX]
     if t_loop is None:
         xs[ids] = D[:, L.X]
         ys[ids] = D[:, L.Y]
-    else:
+        vys[ids] = D[:, L.VY]
+    elif g == 0.0:
         xs[ids] = D[:, L.X] + D[:, L.VX] * (t_loop - D[:, L.TREF])
         ys[ids] = D[:, L.Y] + D[:, L.VY] * (t_loop - D[:, L.TREF])
-    vxs[ids] = D[:, L.VX]
-    vys[ids] = D[:, L.VY]
-    if state.periodic:
+        vys[ids] = D[:, L.VY]
+    else:  # the loop's _move: y + (v_y − g τ/2) τ, v_y − g τ
+        tau = t_loop - D[:, L.TREF]
+        xs[ids] = D[:, L.X] + D[:, L.VX] * tau
+        ys[ids] = D[:, L.Y] + (D[:, L.VY] - 0.5 * g * tau) * tau
+        vys[ids] = D[:, L.VY] - g * tau
+    if state.periodic or state.boundary == "periodic_x":
         W, H = state.box_width, state.box_height
         xs = np.mod(xs, W)
-        ys = np.mod(ys, H)
         xs[xs >= W] -= W
+    if state.periodic:
+        ys = np.mod(ys, H)
         ys[ys >= H] -= H
     return dataclasses.replace(
         state,
@@ -583,6 +621,7 @@ def _warm():
         tc=0.0,
         collapse_gap=1e-12,
         small_radius_max=0.05,
+        gravity=0.0,
         boundary=L.WALLS,
         grid=0,
         nx=1,
@@ -611,5 +650,5 @@ def _warm():
         1 << 60,
         -1.0,
     )
-    L.sync(0.0, D)
+    L.sync(0.0, 0.0, D)
     L.shift(0.0, D, EV, hk)

@@ -3,15 +3,19 @@
 A :class:`State` is a small frozen record of plain arrays (structure of arrays), as jax-md
 keeps state: positions ``x, y`` at the state's ``time``, velocities ``vx, vy``, ``radius``,
 ``mass`` and an optional integer ``species``; the box is ``box_width × box_height`` with
-reflecting walls (default), periodic boundaries, or no boundary at all (``open``, for two-body
-scattering, where a box would only add events nobody needs).
+reflecting walls (default), periodic boundaries, periodic in x with walls at y = 0 and H
+(``periodic_x``, the box of a bed under gravity: no side walls to shape a crater), or no
+boundary at all (``open``, for two-body scattering, where a box would only add events nobody
+needs).  ``gravity`` g ≥ 0 (default 0) points along −y; it needs walls in y (``walls`` or
+``periodic_x``): a box periodic in y would let a disk fall for ever.
 
 State file (netCDF4, the project's stable interface)
 ----------------------------------------------------
 dimension ``particle``; float64 variables ``x, y, vx, vy, radius, mass``; optional integer
 ``species``; global attributes ``box_width``, ``box_height`` (default 1), ``time`` (default 0),
-``periodic`` (0 or 1, default 0) and, optionally, ``boundary`` (``walls``, ``periodic`` or
-``open``).  Run outputs add a per-disk ``collisions`` and run attributes, and stay valid inputs.
+``periodic`` (0 or 1, default 0), optionally ``boundary`` (``walls``, ``periodic``,
+``periodic_x`` or ``open``) and ``gravity`` (default 0).  Run outputs add a per-disk
+``collisions`` and run attributes, and stay valid inputs.
 """
 
 from __future__ import annotations
@@ -26,7 +30,7 @@ from .errors import InputError
 from .io import atomic_path
 from .tolerances import OVERLAP_TOL, SPEED_MAX, SPEED_MIN, WALL_TOL
 
-BOUNDARIES = ("walls", "periodic", "open")
+BOUNDARIES = ("walls", "periodic", "open", "periodic_x")
 REQUIRED = ("x", "y", "vx", "vy", "radius", "mass")
 
 
@@ -43,6 +47,7 @@ class State:
     box_height: float = 1.0
     time: float = 0.0
     boundary: str = "walls"
+    gravity: float = 0.0
 
     @property
     def n(self) -> int:
@@ -55,6 +60,18 @@ class State:
     def kinetic_energy(self) -> float:
         """E = Σ ½ m (vx² + vy²)."""
         return float(0.5 * np.sum(self.mass * (self.vx**2 + self.vy**2)))
+
+    def potential_energy(self) -> float:
+        """U = Σ m g y (y from the floor), 0 without gravity."""
+        if self.gravity == 0.0:
+            return 0.0
+        return float(self.gravity * np.sum(self.mass * self.y))
+
+    def energy(self) -> float:
+        """Kinetic plus potential energy (the kinetic energy alone without gravity)."""
+        if self.gravity == 0.0:
+            return self.kinetic_energy()
+        return self.kinetic_energy() + self.potential_energy()
 
     def replace(self, **changes) -> State:
         return dataclasses.replace(self, **changes)
@@ -80,6 +97,7 @@ def make_state(
     time=0.0,
     boundary="walls",
     check=True,
+    gravity=0.0,
 ) -> State:
     """Build a :class:`State` from array-likes (scalars broadcast) and validate it."""
     x = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
@@ -122,6 +140,7 @@ def make_state(
         float(box_height),
         float(time),
         str(boundary),
+        float(gravity),
     )
     if check:
         validate(st)
@@ -163,8 +182,28 @@ def validate(st: State) -> None:
         )
     if not math.isfinite(st.kinetic_energy()):
         raise InputError("the kinetic energy overflows: scale the masses or speeds down")
+    if not (math.isfinite(st.gravity) and st.gravity >= 0.0):
+        raise InputError(f"gravity must be a finite number >= 0, got {st.gravity}")
+    if st.gravity > 0.0 and st.boundary not in ("walls", "periodic_x"):
+        raise InputError(
+            f"gravity needs walls at the bottom and the top (boundary walls or periodic_x), "
+            f"got boundary {st.boundary!r}: in a box periodic in y a disk falls for ever"
+        )
     W, H = st.box_width, st.box_height
     tol = WALL_TOL * max(W, H)
+    if st.boundary == "periodic_x":
+        out = (st.x < 0) | (st.x >= W) | (st.y - st.radius < -tol) | (st.y + st.radius > H + tol)
+        if out.any():
+            i = int(np.flatnonzero(out)[0])
+            raise InputError(
+                f"disk {i} at ({st.x[i]:.6g}, {st.y[i]:.6g}) with radius {st.radius[i]:.6g} "
+                f"is outside the box [0, {W:g}) x [0, {H:g}] (periodic in x, walls in y)"
+            )
+        if 2.0 * st.radius.max() * 2.0 > W:
+            raise InputError(
+                "box too narrow: a box periodic in x must be wider than twice the largest "
+                "contact distance"
+            )
     if st.boundary == "walls":
         out = (
             (st.x - st.radius < -tol)
@@ -192,7 +231,8 @@ def validate(st: State) -> None:
             )
     from .cells import first_overlap  # local: cells imports numba, state I/O should not need it
 
-    i, j, gap = first_overlap(st.x, st.y, st.radius, W, H, st.boundary == "periodic", OVERLAP_TOL)
+    periodic = "x" if st.boundary == "periodic_x" else st.boundary == "periodic"
+    i, j, gap = first_overlap(st.x, st.y, st.radius, W, H, periodic, OVERLAP_TOL)
     if i >= 0:
         raise InputError(
             f"disks {i} and {j} overlap (distance {gap:.3g} of their contact distance short)"
@@ -241,6 +281,7 @@ def read_state(path, check=True) -> State:
         time=_attr_number(path, attrs, "time", 0.0),
         boundary=boundary,
         check=check,
+        gravity=_attr_number(path, attrs, "gravity", 0.0),
     )
 
 
@@ -314,6 +355,7 @@ def write_state(
             ds.time = float(st.time)
             ds.periodic = int(st.periodic)
             ds.boundary = st.boundary
+            ds.gravity = float(st.gravity)
             for k, val in (attrs or {}).items():
                 if isinstance(val, bool):
                     val = int(val)

@@ -26,7 +26,12 @@ Physics
   Pair times are taken over the 9 image shifts (-1, 0, 1)^2 of each pair.  That sees every
   collision closer than one box length, so when the earliest one found is farther away
   than a safe step, everybody is moved on by that step (no event) and the search repeats.
+* ``"periodic_x"``: periodic in x (3 image shifts), walls at the bottom and the top.
 * ``"open"``: no boundary at all.
+* Gravity ``g`` along −y: every disk moves on its parabola x + v_x t, y + v_y t − g t²/2,
+  v_y − g t (one global clock, as for the straight lines).  Pair times are unchanged (the
+  relative motion is a straight line); the floor and the ceiling are reached at the roots of
+  the quadratic, taken here with the textbook formula (the engine uses the stable forms).
 """
 
 from __future__ import annotations
@@ -83,10 +88,41 @@ def _min_image(d, L):
     return d - L * np.round(d / L)
 
 
-def wall_times(x, y, vx, vy, r, W, H):
+def _gravity_wall_times(y, vy, r, H, g):
+    """(bottom, top) times under gravity g: the smallest positive roots of
+    y + vy t − g t²/2 = r (resp. H − r), textbook formula."""
+    n = y.shape[0]
+    bottom = np.full(n, np.inf)
+    top = np.full(n, np.inf)
+    for k in range(n):
+        h = y[k] - r[k]
+        # g/2 t² − vy t − h = 0: positive root (vy + sqrt(vy² + 2 g h)) / g
+        if h <= 0.0 and vy[k] <= 0.0:
+            bottom[k] = 0.0
+        else:
+            bottom[k] = (vy[k] + math.sqrt(max(vy[k] ** 2 + 2.0 * g * max(h, 0.0), 0.0))) / g
+        hc = H - r[k] - y[k]
+        if vy[k] > 0.0:
+            d = vy[k] ** 2 - 2.0 * g * hc
+            if hc <= 0.0:
+                top[k] = 0.0
+            elif d >= 0.0:
+                top[k] = (vy[k] - math.sqrt(d)) / g
+    return bottom, top
+
+
+def wall_times(x, y, vx, vy, r, W, H, g=0.0, side_walls=True):
     """(N, 4) array: time until each disk hits the left, right, bottom, top wall (inf if never)."""
     n = x.shape[0]
     t = np.full((n, 4), np.inf)
+    if g > 0.0:
+        if side_walls:
+            t[:, :2] = wall_times(x, y, vx, vy, r, W, H)[:, :2]
+        t[:, WALL_BOTTOM], t[:, WALL_TOP] = _gravity_wall_times(y, vy, r, H, g)
+        return t
+    if not side_walls:
+        t[:, 2:] = wall_times(x, y, vx, vy, r, W, H)[:, 2:]
+        return t
     with np.errstate(divide="ignore", invalid="ignore"):
         m = vx < 0
         t[m, WALL_LEFT] = np.maximum((x[m] - r[m]) / -vx[m], 0.0)
@@ -115,6 +151,7 @@ def naive_run(
     t_end=None,
     max_events=None,
     time=0.0,
+    gravity=0.0,
 ):
     """Run the reference simulation.
 
@@ -126,7 +163,7 @@ def naive_run(
     ``WALL_LEFT, WALL_RIGHT, WALL_BOTTOM, WALL_TOP``)), per-disk pair-collision counts
     ``collisions``, and the totals ``pp_collisions`` and ``wall_collisions``.
     """
-    if boundary not in ("walls", "periodic", "open"):
+    if boundary not in ("walls", "periodic", "open", "periodic_x"):
         raise ValueError(f"unknown boundary {boundary!r}")
     x = np.array(x, dtype=np.float64).reshape(-1)
     n = x.shape[0]
@@ -141,8 +178,24 @@ def naive_run(
     xi_wall = xi if xi_wall is None else float(xi_wall)
     tc = float(tc)
     t = float(time)
+    g = float(gravity)
     if boundary == "periodic":
         x, y = _wrap(x, W), _wrap(y, H)
+    if boundary == "periodic_x":
+        x = _wrap(x, W)
+
+    def advance(x, y, vy, dt):
+        """Every disk moved on by dt; (x, y, vy)."""
+        x = x + vx * dt
+        if g > 0.0:
+            y, vy = y + (vy - 0.5 * g * dt) * dt, vy - g * dt
+        else:
+            y = y + vy * dt
+        if boundary == "periodic":
+            x, y = _wrap(x, W), _wrap(y, H)
+        elif boundary == "periodic_x":
+            x = _wrap(x, W)
+        return x, y, vy
 
     t_last = np.full(n, -np.inf)  # time of each disk's previous collision (TC model)
     collisions = np.zeros(n, dtype=np.int64)
@@ -153,6 +206,8 @@ def naive_run(
     sigma = r[I] + r[J]
     if boundary == "periodic":
         shifts = [(sx * W, sy * H) for sx in (-1, 0, 1) for sy in (-1, 0, 1)]
+    elif boundary == "periodic_x":
+        shifts = [(sx * W, 0.0) for sx in (-1, 0, 1)]
     else:
         shifts = [(0.0, 0.0)]
 
@@ -163,8 +218,8 @@ def naive_run(
         tp = np.full(I.shape, np.inf)
         for sx, sy in shifts:
             tp = np.minimum(tp, _all_pair_times(dx0 + sx, dy0 + sy, dvx, dvy, sigma))
-        if boundary == "walls":
-            tw = wall_times(x, y, vx, vy, r, W, H)
+        if boundary in ("walls", "periodic_x"):
+            tw = wall_times(x, y, vx, vy, r, W, H, g, side_walls=boundary == "walls")
         else:
             tw = np.full((n, 4), np.inf)
 
@@ -180,31 +235,28 @@ def naive_run(
         # relative speeds are at most 2 vmax, so nothing is missed before t_safe.  If the
         # earliest collision found is later, just move everybody on by t_safe and look again.
         no_event = False
-        if boundary == "periodic":
+        if boundary in ("periodic", "periodic_x"):
             vmax = math.sqrt(float(np.max(vx * vx + vy * vy)))
+            side = min(W, H) if boundary == "periodic" else W
             if vmax > 0.0:
-                t_safe = (min(W, H) - 2.0 * float(r.max())) / (2.0 * vmax)
+                t_safe = (side - 2.0 * float(r.max())) / (2.0 * vmax)
                 if dt > t_safe:
                     dt, no_event = t_safe, True
 
         if t_end is not None and t + dt > t_end:
             dt = t_end - t
-            x, y = x + vx * dt, y + vy * dt
-            if boundary == "periodic":
-                x, y = _wrap(x, W), _wrap(y, H)
+            x, y, vy = advance(x, y, vy, dt)
             t = float(t_end)
             break
         if not math.isfinite(dt):
             break  # nothing will ever happen again
         if no_event:
-            x, y = _wrap(x + vx * dt, W), _wrap(y + vy * dt, H)
+            x, y, vy = advance(x, y, vy, dt)
             t = t + dt
             continue
 
         # ---- 3. advance every disk to the event
-        x, y = x + vx * dt, y + vy * dt
-        if boundary == "periodic":
-            x, y = _wrap(x, W), _wrap(y, H)
+        x, y, vy = advance(x, y, vy, dt)
         t = t + dt
 
         # ---- 4. collide
@@ -213,6 +265,8 @@ def naive_run(
             ddx, ddy = x[j] - x[i], y[j] - y[i]
             if boundary == "periodic":
                 ddx, ddy = _min_image(ddx, W), _min_image(ddy, H)
+            elif boundary == "periodic_x":
+                ddx = _min_image(ddx, W)
             elastic = (t - t_last[i] < tc) or (t - t_last[j] < tc)
             e = 1.0 if elastic else xi
             dvx_ij, dvy_ij = vx[j] - vx[i], vy[j] - vy[i]

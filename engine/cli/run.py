@@ -66,6 +66,14 @@ def register(sub):
         "--periodic", action="store_true", help="periodic box (overrides the file's boundary)"
     )
     p.add_argument(
+        "--gravity",
+        type=_float,
+        default=None,
+        metavar="G",
+        help="uniform gravity G >= 0 along -y (default: the state file's attribute gravity, "
+        "else 0); needs walls in y (boundary walls or periodic_x)",
+    )
+    p.add_argument(
         "--until-time",
         type=_float,
         default=None,
@@ -150,6 +158,7 @@ def main(args) -> int:
         max_events=args.max_events,
         cell_factor=args.cell_factor,
         progress=args.progress,
+        gravity=args.gravity,
     )
     if args.until_time is not None and args.until_time < st.time:
         raise InputError(f"until_time {args.until_time} is before the state's time {st.time}")

@@ -1,0 +1,174 @@
+"""Uniform gravity (g along −y) and the box periodic in x with walls in y (``periodic_x``).
+
+Analytic checks: free flight on the parabola, the period 2√(2h/g) of a disk bouncing on the
+floor at ξ = 1, bounce heights ξ^(2n) h at ξ < 1, conservation of kinetic plus potential energy
+and the barometric profile of an elastic gas; and the engine against ``tests/naive.py`` with
+gravity, state by state.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import engine as eng
+from engine.errors import InputError
+from naive import naive_run
+
+G = 2.0
+
+
+def one_disk(y, vy, vx=0.0, r=0.01, W=1.0, H=1.0, boundary="walls", x=0.5):
+    return eng.make_state(
+        [x], [y], [vx], [vy], r, 1.0, box_width=W, box_height=H, boundary=boundary
+    )
+
+
+def test_free_flight_is_the_parabola():
+    st = one_disk(0.3, 1.1, vx=0.05, H=2.0)
+    ts = np.linspace(0.0, 0.9, 37)  # apex at 0.55, floor reached after 1.1 s
+    got = []
+    eng.run(
+        st,
+        gravity=G,
+        until_time=1.0,
+        sample_times=ts,
+        on_sample=lambda t, s, c: got.append((t, s.x[0], s.y[0], s.vx[0], s.vy[0])),
+    )
+    got = np.array(got)
+    t = got[:, 0]
+    np.testing.assert_allclose(got[:, 1], 0.5 + 0.05 * t, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(got[:, 2], 0.3 + 1.1 * t - 0.5 * G * t * t, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(got[:, 4], 1.1 - G * t, rtol=0, atol=1e-12)
+
+
+def test_bounce_period_after_ten_thousand_bounces():
+    r, h = 0.01, 0.25
+    st = one_disk(r + h, 0.0, r=r)
+    T = 2.0 * math.sqrt(2.0 * h / G)
+    nb = 10_000
+    # a quarter period after the nb-th floor hit (at T/2 + (nb - 1) T): half way up
+    t_end = 0.5 * T + (nb - 1) * T + 0.25 * T
+    res = eng.run(st, gravity=G, until_time=t_end)
+    assert res.wall_collisions == nb
+    v0 = math.sqrt(2.0 * G * h)
+    tau = 0.25 * T
+    # the bounce times enter the velocity as g δt: match the analytic period to 1e-12
+    dt = abs(res.state.vy[0] - (v0 - G * tau)) / G
+    assert dt < 1e-12 * T
+    assert abs(res.state.y[0] - (r + v0 * tau - 0.5 * G * tau * tau)) < 1e-12
+
+
+def test_bounce_heights_follow_xi_squared():
+    r, h, xi = 0.01, 0.4, 0.8
+    st = one_disk(r + h, 0.0, r=r)
+    heights = []
+    for _ in range(20):
+        res = eng.run(st, gravity=G, xi=xi, max_events=1)
+        st = res.state
+        assert res.wall_collisions == 1
+        heights.append(st.vy[0] ** 2 / (2.0 * G))
+    n = np.arange(1, 21)
+    np.testing.assert_allclose(heights, xi ** (2 * n) * h, rtol=1e-10)
+
+
+def gas(n=300, r=0.003, W=1.0, H=2.0, seed=4):
+    rng = np.random.default_rng(seed)
+    k = int(math.ceil(math.sqrt(n)))
+    gx = (np.arange(k) + 0.5) / k * W
+    gy = (np.arange(k) + 0.5) / k * (0.5 * H)
+    X, Y = np.meshgrid(gx, gy)
+    th = rng.uniform(0, 2 * np.pi, n)
+    return eng.make_state(
+        X.ravel()[:n],
+        Y.ravel()[:n],
+        np.cos(th),
+        np.sin(th),
+        r,
+        1.0,
+        box_width=W,
+        box_height=H,
+        boundary="periodic_x",
+    )
+
+
+def test_energy_and_barometric_profile():
+    g = 1.0
+    st = gas()
+    e0 = st.replace(gravity=g).energy()
+    warm = eng.run(st, gravity=g, until_pp_collisions=200_000)
+    rate = warm.pp_collisions / (warm.state.time - st.time)
+    ys = []
+    t0 = warm.state.time
+    t1 = t0 + 1.1 * 800_000 / rate
+    res = eng.run(
+        warm.state,
+        until_time=t1,
+        sample_times=np.linspace(t0 + 1.0, t1, 400),
+        on_sample=lambda t, s, c: ys.append(s.y.copy()),
+    )
+    assert warm.pp_collisions + res.pp_collisions >= 1_000_000
+    assert abs(res.state.energy() - e0) < 1e-10 * e0
+    assert abs(res.energy_final - e0) < 1e-10 * e0
+    # barometric law: kT = mean kinetic energy per disk (2D); dilute (φ ≈ 0.004)
+    kT = res.state.kinetic_energy() / st.n
+    y = np.concatenate(ys)
+    edges = np.linspace(0.05, 1.5, 16)
+    cnt, _ = np.histogram(y, edges)
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    w = np.sqrt(cnt)  # weights for log counts ~ 1/σ(log n)
+    slope = np.polyfit(mid, np.log(cnt), 1, w=w)[0]
+    # samples are correlated in time: 400 samples of 300 disks, allow 10 % on the slope
+    assert slope == pytest.approx(-g / kT, rel=0.1)
+
+
+@pytest.mark.parametrize("boundary", ["walls", "periodic_x"])
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_engine_matches_naive_with_gravity(boundary, seed):
+    rng = np.random.default_rng(seed)
+    n = 10
+    r = rng.uniform(0.02, 0.05, n)
+    m = rng.uniform(0.5, 2.0, n)
+    xs = (np.arange(n) % 5 + 0.5) / 5
+    ys = (np.arange(n) // 5 + 0.5) / 2 * 0.8 + 0.1
+    vx, vy = rng.normal(0, 1, n), rng.normal(0, 1, n)
+    xi = 0.9 if seed == 3 else 1.0
+    st = eng.make_state(xs, ys, vx, vy, r, m, boundary=boundary, gravity=3.0)
+    for t_end in (0.1, 0.3, 0.6):
+        ref = naive_run(xs, ys, vx, vy, r, m, boundary=boundary, gravity=3.0, t_end=t_end, xi=xi)
+        assert t_end < 0.6 or len(ref["events"]) > 10
+        res = eng.run(st, until_time=t_end, xi=xi)
+        for k in ("x", "y", "vx", "vy"):
+            np.testing.assert_allclose(getattr(res.state, k), ref[k], rtol=0, atol=1e-9)
+        assert res.pp_collisions == ref["pp_collisions"]
+        assert res.wall_collisions == ref["wall_collisions"]
+
+
+def test_periodic_in_y_with_gravity_is_refused():
+    st = eng.make_state([0.5], [0.5], [0.0], [0.0], 0.01, 1.0, boundary="periodic")
+    with pytest.raises(InputError, match="periodic in y"):
+        eng.run(st, gravity=1.0, until_time=1.0)
+    with pytest.raises(InputError, match="periodic in y"):
+        eng.make_state([0.5], [0.5], [0.0], [0.0], 0.01, 1.0, boundary="periodic", gravity=1.0)
+
+
+def test_state_file_and_cli_carry_gravity(tmp_path):
+    from engine.cli import main as cli_main
+
+    st = one_disk(0.5, 0.0, boundary="periodic_x").replace(gravity=0.5)
+    p = tmp_path / "s.nc"
+    eng.write_state(p, st)
+    back = eng.read_state(p)
+    assert back.gravity == 0.5 and back.boundary == "periodic_x"
+    out = tmp_path / "o.nc"
+    assert (
+        cli_main(
+            ["run", "--init", str(p), "--out", str(out), "--until-time", "0.2", "--gravity", "2"]
+        )
+        == 0
+    )
+    fin = eng.read_state(out)
+    assert fin.gravity == 2.0
+    assert fin.y[0] == pytest.approx(0.5 - 0.5 * 2.0 * 0.04, abs=1e-12)
