@@ -8,7 +8,9 @@ Each run copies the pipeline's files (Snakefile, workflow/, config/, profiles/) 
 temporary folder and runs ``snakemake --cores N --config benchmarks=true`` there (with
 ``--configfile CONFIG`` unless CONFIG is the default), so every job writes a Snakemake
 benchmark file (its seconds).  The engine is the installed one (this tree with
-``pip install -e .``); with ``--cold`` its numba cache is an empty folder (NUMBA_CACHE_DIR),
+``pip install -e .``) or, with ``--engine DIR``, the package in DIR (a fixed snapshot, say
+``git archive HEAD engine | tar -x -C DIR``, while others edit the tree); with ``--cold`` its
+numba cache is an empty folder (NUMBA_CACHE_DIR),
 else the user's warm cache.
 
 Printed: for each run the wall time, the jobs and the load average before and after; then,
@@ -111,7 +113,7 @@ def job_seconds(out: Path) -> dict:
     return fam
 
 
-def one_run(config: Path, cores: int, cold: bool, keep: Path | None) -> dict:
+def one_run(config: Path, cores: int, cold: bool, keep: Path | None, engine=None) -> dict:
     d = Path(tempfile.mkdtemp(prefix="bench_pipeline_"))
     skip = shutil.ignore_patterns("__pycache__")
     for src in (ROOT / name for name in COPY if (ROOT / name).exists()):
@@ -121,6 +123,8 @@ def one_run(config: Path, cores: int, cold: bool, keep: Path | None) -> dict:
     env.pop("SNAKEMAKE_PROFILE", None)
     if cold:
         env["NUMBA_CACHE_DIR"] = str(d / "numba_cache")
+    if engine is not None:  # this engine instead of the installed one (a fixed snapshot)
+        env["PYTHONPATH"] = str(engine.resolve()) + os.pathsep + env.get("PYTHONPATH", "")
     cmd = [sys.executable, "-m", "snakemake", "--cores", str(cores), "--config", "benchmarks=True"]
     rel = config.resolve().relative_to(ROOT) if config.resolve().is_relative_to(ROOT) else config
     if str(rel) != "config/config.yaml":
@@ -157,6 +161,13 @@ def main(argv=None):
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--cold", action="store_true", help="an empty numba cache in every run")
     ap.add_argument("--keep", type=Path, default=None, help="copy each run's results here")
+    ap.add_argument(
+        "--engine",
+        type=Path,
+        default=None,
+        help="folder holding the engine package to run (e.g. `git archive HEAD engine` "
+        "unpacked), put first on PYTHONPATH; default: the installed engine",
+    )
     a = ap.parse_args(argv)
     print(
         f"config {a.config}, --cores {a.cores}, numba cache {'cold' if a.cold else 'warm'}, "
@@ -164,7 +175,7 @@ def main(argv=None):
     )
     runs = []
     for k in range(a.runs):
-        r = one_run(a.config, a.cores, a.cold, a.keep)
+        r = one_run(a.config, a.cores, a.cold, a.keep, a.engine)
         runs.append(r)
         print(
             f"run {k + 1}: {r['wall']:.1f} s, {r['n_jobs']} jobs, load average "
