@@ -60,4 +60,5 @@ if config.get("benchmarks", False):
     for _rule in workflow.rules:
         if _rule.benchmark is None and _rule.output:
             _parts = ["benchmarks", _rule.name] + [f"{{{w}}}" for w in sorted(_rule.wildcard_names)]
+            _rule.benchmark_modifier = _rule.output_modifier  # as the benchmark directive does
             _rule.benchmark = os.path.join(LOGS, *_parts) + ".tsv"
