@@ -99,7 +99,8 @@ def test_every_script_uses_the_log_helper():
 
 
 def _crater_member_files(sweep):
-    """The member files of one crater sweep of the quick config (common.smk's names)."""
+    """The point files of one crater sweep of the quick config (common.smk's names; each
+    holds every member of its point, engine.scenes.batch)."""
     base = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["crater"]
     point = dict(base["point"], **QUICK["crater"].get("point", {}))
     values = sorted({float(v) for v in QUICK["crater"]["sweeps"][sweep]} | {float(point[sweep])})
@@ -110,10 +111,9 @@ def _crater_member_files(sweep):
     files = []
     for v in values:
         q = {k: num(x) for k, x in dict(point, **{sweep: v}).items()}
-        for m in range(QUICK["crater"]["members"]):
-            rel = (f"crater/mass_ratio~{q['mass_ratio']}/radius_ratio~{q['radius_ratio']}"
-                   f"/xi~{q['xi']}/member_{m}.nc")
-            files.append((rel, q, m))
+        rel = (f"crater/mass_ratio~{q['mass_ratio']}/radius_ratio~{q['radius_ratio']}"
+               f"/xi~{q['xi']}/members.nc")
+        files.append((rel, q, QUICK["crater"]["members"]))
     return files
 
 
@@ -128,8 +128,9 @@ def test_failed_merge_leaves_its_traceback_in_the_log(project):
             path = out / rel
             path.parent.mkdir(parents=True, exist_ok=True)
             attrs = {k: float(v) for k, v in q.items()}
-            xr.Dataset({"crater_size": ((), np.float64(0.1))},
-                       attrs=dict(attrs, member=m)).to_netcdf(path)
+            xr.Dataset({"crater_size": (("member",), np.full(m, 0.1))},
+                       coords={"member": np.arange(m)},
+                       attrs=dict(attrs, member_attributes="")).to_netcdf(path)
         broken = out / files[len(files) // 2][0]
         broken.write_bytes(broken.read_bytes()[: broken.stat().st_size // 2])  # truncated
         target = f"{QUICK['outdir']}/crater/mass_sweep.nc"
