@@ -2,13 +2,12 @@
 
 Every simulation job depends on the flag this writes, so two jobs never compile the same
 kernels at the same time and no job pays the ~40 s of compilation: each one loads the
-kernels from the cache (``NUMBA_CACHE_DIR``, set by ``import engine`` to a folder named by
-the hash of the kernel sources).  Tiny systems exercise every kernel the pipeline's scenes
-reach: RSA packing, the grid's overlap check, the event loop with walls and with an open
-boundary, elastic and inelastic collisions with the TC model.
+kernels from the cache (``engine._numba.cache_root()``: a folder named by the hash of the
+kernel sources, below ``NUMBA_CACHE_DIR`` when that is set).  Tiny systems exercise every
+kernel the pipeline's scenes reach: RSA packing, the grid's overlap check, the event loop
+with walls and with an open boundary, elastic and inelastic collisions with the TC model.
 """
 
-import os
 import time
 
 from logs import logged
@@ -19,6 +18,7 @@ t0 = time.perf_counter()
 with logged(snakemake):
     import engine
     from engine import make_state, run
+    from engine._numba import cache_root
     from engine.packing import make_packing
 
     # a bed (RSA kernels), then a gas in it with walls, the grid, xi < 1 and the TC model
@@ -26,15 +26,18 @@ with logged(snakemake):
     run(st, until_mean_collisions=2)
     run(st, xi=0.5, tc=1e-4, until_mean_collisions=2)
     # two-body scattering with no walls (open boundary)
-    pair = make_state([0.0, -0.5], [0.0, 0.05], [0.0, 1.0], [0.0, 0.0], [0.1, 0.001], [1e6, 1.0],
-                      boundary="open")
+    pair = make_state(
+        [0.0, -0.5], [0.0, 0.05], [0.0, 1.0], [0.0, 0.0], [0.1, 0.001], [1e6, 1.0], boundary="open"
+    )
     run(pair, until_time=2.0)
 
     seconds = time.perf_counter() - t0
     out = snakemake.output[0]
     with open(out, "w") as fh:
-        fh.write(f"engine_version {engine.__version__}\n"
-                 f"engine_source_hash {engine.source_hash()}\n"
-                 f"numba_cache_dir {os.environ.get('NUMBA_CACHE_DIR', '')}\n"
-                 f"seconds {seconds:.1f}\n")
-    print(f"numba kernels ready in {seconds:.1f} s (cache {os.environ.get('NUMBA_CACHE_DIR')})")
+        fh.write(
+            f"engine_version {engine.__version__}\n"
+            f"engine_source_hash {engine.source_hash()}\n"
+            f"numba_cache_dir {cache_root()}\n"
+            f"seconds {seconds:.1f}\n"
+        )
+    print(f"numba kernels ready in {seconds:.1f} s (cache {cache_root()})")
