@@ -112,8 +112,9 @@ def check_writable(path) -> Path:
     if parent == (p.parent if str(p.parent) else Path(".")):
         # the folder exists: try what the write will do (permissions, ACLs, read-only mounts)
         try:
-            fd, probe = tempfile.mkstemp(prefix=f".{p.name}.{os.getpid()}-", suffix=PARTIAL,
-                                         dir=parent)
+            fd, probe = tempfile.mkstemp(
+                prefix=f".{p.name}.{os.getpid()}-", suffix=PARTIAL, dir=parent
+            )
         except OSError as exc:
             raise InputError(f"cannot write {p}: {exc.strerror}") from None
         os.close(fd)

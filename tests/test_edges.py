@@ -22,9 +22,9 @@ import numpy as np
 import pytest
 
 from engine import make_state, read_state, run, write_state
+from engine.cells import first_overlap
 from engine.cli import build_parser
 from engine.cli import main as cli_main
-from engine.cells import first_overlap
 from engine.io import PARTIAL, atomic_path
 from engine.tolerances import OVERLAP_TOL
 
@@ -43,8 +43,9 @@ def gas(n, radius, seed, boundary="walls", v0=1.0):
 
 
 def _no_overlap(st):
-    i, j, depth = first_overlap(st.x, st.y, st.radius, st.box_width, st.box_height,
-                                st.periodic, OVERLAP_TOL)
+    i, j, depth = first_overlap(
+        st.x, st.y, st.radius, st.box_width, st.box_height, st.periodic, OVERLAP_TOL
+    )
     assert i < 0, f"disks {i} and {j} overlap by {depth:.3g} of their contact distance"
 
 
@@ -145,25 +146,47 @@ def _with(src, dst, vars=None, attrs=None):
 
 
 @pytest.mark.parametrize("speed", [1e155, 1e200, 1e-200])
-def test_speeds_whose_squares_overflow_or_underflow_are_refused(speed, good_file, tmp_path,
-                                                                capsys):
+def test_speeds_whose_squares_overflow_or_underflow_are_refused(speed, good_file, tmp_path, capsys):
     st = read_state(good_file)
     vx, vy = st.vx.copy(), st.vy.copy()
     vx[3], vy[3] = 0.6 * speed, 0.8 * speed
     bad = _with(good_file, tmp_path / "bad.nc", vars={"vx": vx, "vy": vy})
-    err = _refused(capsys, "run", "--init", bad, "--out", tmp_path / "o.nc", "--until-time", 1,
-                   out=tmp_path / "o.nc")
+    err = _refused(
+        capsys,
+        "run",
+        "--init",
+        bad,
+        "--out",
+        tmp_path / "o.nc",
+        "--until-time",
+        1,
+        out=tmp_path / "o.nc",
+    )
     assert "speed of disk 3" in err
 
 
-@pytest.mark.parametrize("attrs, what", [
-    ({"time": "abc"}, "attribute time"), ({"box_width": "wide"}, "attribute box_width"),
-    ({"periodic": 7}, "periodic must be 0 or 1"), ({"periodic": 0.5}, "periodic must be 0 or 1"),
-])
+@pytest.mark.parametrize(
+    "attrs, what",
+    [
+        ({"time": "abc"}, "attribute time"),
+        ({"box_width": "wide"}, "attribute box_width"),
+        ({"periodic": 7}, "periodic must be 0 or 1"),
+        ({"periodic": 0.5}, "periodic must be 0 or 1"),
+    ],
+)
 def test_malformed_attributes_are_refused(attrs, what, good_file, tmp_path, capsys):
     bad = _with(good_file, tmp_path / "bad.nc", attrs=attrs)
-    err = _refused(capsys, "run", "--init", bad, "--out", tmp_path / "o.nc", "--until-time", 1,
-                   out=tmp_path / "o.nc")
+    err = _refused(
+        capsys,
+        "run",
+        "--init",
+        bad,
+        "--out",
+        tmp_path / "o.nc",
+        "--until-time",
+        1,
+        out=tmp_path / "o.nc",
+    )
     assert what in err
 
 
@@ -177,14 +200,18 @@ def test_nan_species_is_refused(good_file, tmp_path, capsys):
         make_state([0.5], [0.5], 0, 0, 0.1, 1, species=[np.nan])
 
 
-@pytest.mark.parametrize("opts, what", [
-    (["--xi", "0.9", "--until-energy-fraction", "0"], "no stop condition"),
-    (["--max-events", "1.5"], "--max-events"),
-    (["--max-events", "-1"], "--max-events"),
-])
+@pytest.mark.parametrize(
+    "opts, what",
+    [
+        (["--xi", "0.9", "--until-energy-fraction", "0"], "no stop condition"),
+        (["--max-events", "1.5"], "--max-events"),
+        (["--max-events", "-1"], "--max-events"),
+    ],
+)
 def test_stop_options_that_cannot_work_are_refused(opts, what, good_file, tmp_path, capsys):
-    err = _refused(capsys, "run", "--init", good_file, "--out", tmp_path / "o.nc", *opts,
-                   out=tmp_path / "o.nc")
+    err = _refused(
+        capsys, "run", "--init", good_file, "--out", tmp_path / "o.nc", *opts, out=tmp_path / "o.nc"
+    )
     assert what in err
     with pytest.raises(ValueError, match="whole number"):
         run(read_state(good_file), max_events=1.5)
@@ -268,8 +295,12 @@ _WRITER = textwrap.dedent("""
 @pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM", "SIGHUP"])
 def test_signal_during_a_write_leaves_no_temporary_file(sig, tmp_path):
     target = tmp_path / "o.nc"
-    p = subprocess.run([sys.executable, "-c", _WRITER, str(target), sig], capture_output=True,
-                       text=True, timeout=60)
+    p = subprocess.run(
+        [sys.executable, "-c", _WRITER, str(target), sig],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert p.returncode != 0
     tmp = p.stdout.strip()
     assert tmp.endswith(PARTIAL) and os.path.dirname(tmp) == str(tmp_path)
@@ -295,9 +326,23 @@ def test_cli_interrupted_during_write_exits_128_plus_signal(good_file, tmp_path)
         sys.exit(main(sys.argv[1:]))
     """)
     out = tmp_path / "out" / "o.nc"
-    p = subprocess.run([sys.executable, "-c", code, "run", "--init", str(good_file), "--out",
-                        str(out), "--until-time", "0.1"], capture_output=True, text=True,
-                       timeout=120)
+    p = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            code,
+            "run",
+            "--init",
+            str(good_file),
+            "--out",
+            str(out),
+            "--until-time",
+            "0.1",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert p.returncode == 128 + signal.SIGTERM, p.stderr
     assert p.stderr.strip().splitlines()[-1] == "interrupted: no output written"
     assert list(out.parent.iterdir()) == []
@@ -305,8 +350,12 @@ def test_cli_interrupted_during_write_exits_128_plus_signal(good_file, tmp_path)
 
 def test_sigkill_leftover_is_named_partial_and_removed_by_the_next_write(tmp_path):
     target = tmp_path / "o.nc"
-    p = subprocess.run([sys.executable, "-c", _WRITER, str(target), "SIGKILL"],
-                       capture_output=True, text=True, timeout=60)
+    p = subprocess.run(
+        [sys.executable, "-c", _WRITER, str(target), "SIGKILL"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert p.returncode == -signal.SIGKILL
     left = list(tmp_path.iterdir())
     assert len(left) == 1 and left[0].name.startswith(".o.nc.") and left[0].suffix == PARTIAL

@@ -48,14 +48,20 @@ def project(tmp_path_factory):
 # ------------------------------------------------------------------ config checks at parse time
 
 
-@pytest.mark.parametrize("bad, key", [
-    # the quick bed (n = 200) has r = 0.020: R/r = 40 is R = 0.8, far beyond R < 0.25
-    ({"crater": {"params": {"n": 200}, "sweeps": {"radius_ratio": [40]}}},
-     "crater.sweeps.radius_ratio"),
-    # phi = n π r² = 1.26 > 1
-    ({"gas": {"params": {"n": 1000, "radius": 0.02}}}, "gas.params"),
-    ({"gas": {"seed": 2**63}}, "gas.seed"),
-], ids=["projectile_does_not_fit", "gas_phi_above_1", "seed_2_63"])
+@pytest.mark.parametrize(
+    "bad, key",
+    [
+        # the quick bed (n = 200) has r = 0.020: R/r = 40 is R = 0.8, far beyond R < 0.25
+        (
+            {"crater": {"params": {"n": 200}, "sweeps": {"radius_ratio": [40]}}},
+            "crater.sweeps.radius_ratio",
+        ),
+        # phi = n π r² = 1.26 > 1
+        ({"gas": {"params": {"n": 1000, "radius": 0.02}}}, "gas.params"),
+        ({"gas": {"seed": 2**63}}, "gas.seed"),
+    ],
+    ids=["projectile_does_not_fit", "gas_phi_above_1", "seed_2_63"],
+)
 def test_bad_value_stops_before_any_job(project, tmp_path, bad, key):
     f = tmp_path / "bad.yaml"
     f.write_text(yaml.safe_dump(bad))
@@ -111,8 +117,10 @@ def _crater_member_files(sweep):
     files = []
     for v in values:
         q = {k: num(x) for k, x in dict(point, **{sweep: v}).items()}
-        rel = (f"crater/mass_ratio~{q['mass_ratio']}/radius_ratio~{q['radius_ratio']}"
-               f"/xi~{q['xi']}/members.nc")
+        rel = (
+            f"crater/mass_ratio~{q['mass_ratio']}/radius_ratio~{q['radius_ratio']}"
+            f"/xi~{q['xi']}/members.nc"
+        )
         files.append((rel, q, QUICK["crater"]["members"]))
     return files
 
@@ -128,15 +136,25 @@ def test_failed_merge_leaves_its_traceback_in_the_log(project):
             path = out / rel
             path.parent.mkdir(parents=True, exist_ok=True)
             attrs = {k: float(v) for k, v in q.items()}
-            xr.Dataset({"crater_size": (("member",), np.full(m, 0.1))},
-                       coords={"member": np.arange(m)},
-                       attrs=dict(attrs, member_attributes="")).to_netcdf(path)
+            xr.Dataset(
+                {"crater_size": (("member",), np.full(m, 0.1))},
+                coords={"member": np.arange(m)},
+                attrs=dict(attrs, member_attributes=""),
+            ).to_netcdf(path)
         broken = out / files[len(files) // 2][0]
         broken.write_bytes(broken.read_bytes()[: broken.stat().st_size // 2])  # truncated
         target = f"{QUICK['outdir']}/crater/mass_sweep.nc"
         # the merge rule only: the member files are its inputs as they are
-        p = snakemake(project, "--cores", "1", target, "--allowed-rules", "merge_crater_sweep",
-                      check=False, timeout=300)
+        p = snakemake(
+            project,
+            "--cores",
+            "1",
+            target,
+            "--allowed-rules",
+            "merge_crater_sweep",
+            check=False,
+            timeout=300,
+        )
         assert p.returncode != 0, p.stdout + p.stderr
         assert not (project / target).exists()
         log_file = out / "logs" / "crater" / "merge_mass.log"
@@ -187,8 +205,10 @@ def _distributions(module):
 
 def test_run_time_dependencies_cover_every_import():
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
-    deps = {_norm(re.match(r"\s*([A-Za-z0-9][A-Za-z0-9._-]*)", d).group(1))
-            for d in project["dependencies"]}
+    deps = {
+        _norm(re.match(r"\s*([A-Za-z0-9][A-Za-z0-9._-]*)", d).group(1))
+        for d in project["dependencies"]
+    }
     env = yaml.safe_load((ROOT / "workflow" / "envs" / "hardisks.yaml").read_text())
     conda = {_norm(d.split()[0]) for d in env["dependencies"] if isinstance(d, str)}
     imports = _third_party_imports()
@@ -196,8 +216,9 @@ def test_run_time_dependencies_cover_every_import():
     for module, where in sorted(imports.items()):
         dists = _distributions(module)
         assert dists & deps, f"{module} (imported by {where}) is not in pyproject's dependencies"
-        assert {_norm(CONDA.get(d, d)) for d in dists} & conda, \
+        assert {_norm(CONDA.get(d, d)) for d in dists} & conda, (
             f"{module} (imported by {where}) is not in workflow/envs/hardisks.yaml"
+        )
 
 
 # ------------------------------------------------------------------ README and CI
@@ -207,8 +228,9 @@ def _section(text, title):
     return text.split(f"\n## {title}\n", 1)[1].split("\n## ", 1)[0]
 
 
-FIRST_COMMAND = ("python3 -m venv .venv && . .venv/bin/activate && pip install -e . && "
-                 "snakemake --cores 2")
+FIRST_COMMAND = (
+    "python3 -m venv .venv && . .venv/bin/activate && pip install -e . && snakemake --cores 2"
+)
 
 
 def test_readme_says_how_to_recover_after_a_hard_kill():

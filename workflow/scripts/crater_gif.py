@@ -8,9 +8,8 @@ snakemake = globals()["snakemake"]
 
 with logged(snakemake):
     import numpy as np
-    import xarray as xr
-
     import plotting as P
+    import xarray as xr
 
     P.setup()
     import matplotlib.pyplot as plt
@@ -43,9 +42,11 @@ with logged(snakemake):
         c[proj] = black
         coll.set_offsets(np.column_stack([fx[k], fy[k]]))
         coll.set_facecolors(c)
-        title.set_text(f"M = {ds.attrs['mass_ratio']:g} m, R = {ds.attrs['radius_ratio']:g} r, "
-                       f"ξ = {ds.attrs['xi']:g}: t = {ft[k]:.3f} τ\n"
-                       f"displaced > 0.1 r: {affected.sum() / (~proj).sum():.3f} of the bed")
+        title.set_text(
+            f"M = {ds.attrs['mass_ratio']:g} m, R = {ds.attrs['radius_ratio']:g} r, "
+            f"ξ = {ds.attrs['xi']:g}: t = {ft[k]:.3f} τ\n"
+            f"displaced > 0.1 r: {affected.sum() / (~proj).sum():.3f} of the bed"
+        )
         return coll, title
 
     fig.tight_layout()

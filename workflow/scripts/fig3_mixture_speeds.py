@@ -9,9 +9,9 @@ snakemake = globals()["snakemake"]
 
 with logged(snakemake):
     import numpy as np
+    import plotting as P
     import xarray as xr
 
-    import plotting as P
     from engine import theory as A
 
     #: the seed's measured values (§3.3)
@@ -44,29 +44,48 @@ with logged(snakemake):
             title = f"({next(letters)}) {when} speeds of the {name} disks (m = {m:g} m$_0$)"
             if when == "final":
                 title += f", {K:g} collisions/disk"
-                ax.plot(vv, A.mb_speed_pdf(vv, m, kT), "k-",
-                        label=f"2D Maxwell–Boltzmann, m = {m:g}, kT = {kT:.4g}")
+                ax.plot(
+                    vv,
+                    A.mb_speed_pdf(vv, m, kT),
+                    "k-",
+                    label=f"2D Maxwell–Boltzmann, m = {m:g}, kT = {kT:.4g}",
+                )
                 P.headroom(ax, 1.7)
                 mv = ds.mean_speed.isel(species=s).values
                 me = ds.mean_energy.isel(species=s).values
-                ax.text(0.97, 0.74,
-                        f"⟨v⟩ = {mv.mean():.3f} ± {P.sem(mv):.3f}  (theory "
-                        f"{float(A.mb_mean_speed(m, kT)):.3f}, seed {PAPER[name]['v']})\n"
-                        f"⟨E⟩ = {me.mean():.3f} ± {P.sem(me):.3f}  (theory {kT:.3f}, "
-                        f"seed {PAPER[name]['E']})", transform=ax.transAxes, ha="right",
-                        va="top", fontsize=8)
+                ax.text(
+                    0.97,
+                    0.74,
+                    f"⟨v⟩ = {mv.mean():.3f} ± {P.sem(mv):.3f}  (theory "
+                    f"{float(A.mb_mean_speed(m, kT)):.3f}, seed {PAPER[name]['v']})\n"
+                    f"⟨E⟩ = {me.mean():.3f} ± {P.sem(me):.3f}  (theory {kT:.3f}, "
+                    f"seed {PAPER[name]['E']})",
+                    transform=ax.transAxes,
+                    ha="right",
+                    va="top",
+                    fontsize=8,
+                )
             ax.set_title(title, fontsize=9.5)
             ax.legend(loc="upper right")
             ax.set_ylabel(f"f(v) [{P.UNIT_INV_SPEED}]")
     for ax in axes[1]:
         ax.set_xlabel(f"speed v [{P.UNIT_SPEED}]")
-    fig.suptitle(f"Fig. 3: speed distributions in a 2D mixture of {n} disks (half m$_0$ = "
-                 f"{masses[0]:g}, half {masses[1] / masses[0]:g} m$_0$, r = "
-                 f"{ds.attrs['radius']:g} L), ξ = 1, all starting at v0 = {v0:g}", fontsize=10)
-    fig.text(0.5, 0.0, "Theory: one temperature kT = ⟨E⟩ per disk = ⟨½ m v0²⟩ for both "
-             "species; the 2D law f(v) = (mv/kT) exp(−mv²/2kT), ⟨v⟩ = √(πkT/2m) (the seed "
-             "prints the 3D law). ± : standard error over runs.", ha="center", fontsize=8,
-             color="0.3")
+    fig.suptitle(
+        f"Fig. 3: speed distributions in a 2D mixture of {n} disks (half m$_0$ = "
+        f"{masses[0]:g}, half {masses[1] / masses[0]:g} m$_0$, r = "
+        f"{ds.attrs['radius']:g} L), ξ = 1, all starting at v0 = {v0:g}",
+        fontsize=10,
+    )
+    fig.text(
+        0.5,
+        0.0,
+        "Theory: one temperature kT = ⟨E⟩ per disk = ⟨½ m v0²⟩ for both "
+        "species; the 2D law f(v) = (mv/kT) exp(−mv²/2kT), ⟨v⟩ = √(πkT/2m) (the seed "
+        "prints the 3D law). ± : standard error over runs.",
+        ha="center",
+        fontsize=8,
+        color="0.3",
+    )
     fig.tight_layout(rect=(0, 0.02, 1, 0.97))
     P.save(fig, snakemake.output)
     print(f"kT = {kT}, masses = {masses}")

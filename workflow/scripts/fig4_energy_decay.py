@@ -10,9 +10,8 @@ snakemake = globals()["snakemake"]
 
 with logged(snakemake):
     import numpy as np
-    import xarray as xr
-
     import plotting as P
+    import xarray as xr
 
     def haff_fit(t, e):
         """t0 of E(t) = E(0) / (1 + t/t0)^2 by least squares in log E (scan over log t0)."""
@@ -57,22 +56,32 @@ with logged(snakemake):
             band(ax, x, e_all, P.COLORS["all"], "all disks", ls="--")
             if xi == 1:
                 kT = float(np.nanmean(e_all[:, 0]))
-                ax.axhline(kT, color="k", lw=0.9, ls=":",
-                           label=f"equipartition ⟨E⟩ = kT = {kT:.3g}")
+                ax.axhline(
+                    kT, color="k", lw=0.9, ls=":", label=f"equipartition ⟨E⟩ = kT = {kT:.3g}"
+                )
             else:
                 ax.set_yscale("log")
                 if row == 0:
                     em = np.nanmean(e_all, axis=0)
                     t0 = haff_fit(t, em)
-                    ax.plot(t, em[0] / (1 + t / t0) ** 2, ":", color="k", lw=1.2,
-                            label=f"Haff's law, fitted t$_0$ = {t0:.3g} τ")
+                    ax.plot(
+                        t,
+                        em[0] / (1 + t / t0) ** 2,
+                        ":",
+                        color="k",
+                        lw=1.2,
+                        label=f"Haff's law, fitted t$_0$ = {t0:.3g} τ",
+                    )
             ax.set_ylabel(f"mean kinetic energy ⟨E⟩ [{P.UNIT_ENERGY}]")
             ax.set_xlabel("time t [τ]" if row == 0 else "collisions per disk")
             ax.set_title(f"({next(letters)}) ξ = {xi:g}")
             ax.legend(loc="best")
-    fig.suptitle(f"Fig. 4: kinetic energy of a 2D mixture of {ds.attrs['n']} disks (half "
-                 f"m$_0$, half {masses[1] / masses[0]:g} m$_0$, r = {ds.attrs['radius']:g} L), "
-                 f"{n_members} runs per ξ; walls with the same ξ, TC model t$_c$ = "
-                 f"{ds.attrs.get('tc', float('nan')):g} where ξ < 1", fontsize=10)
+    fig.suptitle(
+        f"Fig. 4: kinetic energy of a 2D mixture of {ds.attrs['n']} disks (half "
+        f"m$_0$, half {masses[1] / masses[0]:g} m$_0$, r = {ds.attrs['radius']:g} L), "
+        f"{n_members} runs per ξ; walls with the same ξ, TC model t$_c$ = "
+        f"{ds.attrs.get('tc', float('nan')):g} where ξ < 1",
+        fontsize=10,
+    )
     fig.tight_layout(rect=(0, 0, 1, 0.96))
     P.save(fig, snakemake.output)

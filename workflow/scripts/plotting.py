@@ -32,8 +32,13 @@ STYLE = {
     "lines.linewidth": 1.4,
     "errorbar.capsize": 2.5,
 }
-COLORS = {"light": "tab:blue", "heavy": "tab:red", "all": "0.2", "theory": "k",
-          "paper": "tab:orange"}
+COLORS = {
+    "light": "tab:blue",
+    "heavy": "tab:red",
+    "all": "0.2",
+    "theory": "k",
+    "paper": "tab:orange",
+}
 
 
 def setup():
@@ -86,9 +91,16 @@ def headroom(ax, factor=1.55):
 def draw_disks(ax, x, y, radius, colors, **kw):
     """Disks to scale: an EllipseCollection sized in data units (the axes must be equal)."""
     d = 2.0 * np.asarray(radius)
-    coll = EllipseCollection(d, d, np.zeros_like(d), units="xy",
-                             offsets=np.column_stack([x, y]), offset_transform=ax.transData,
-                             facecolors=colors, **kw)
+    coll = EllipseCollection(
+        d,
+        d,
+        np.zeros_like(d),
+        units="xy",
+        offsets=np.column_stack([x, y]),
+        offset_transform=ax.transData,
+        facecolors=colors,
+        **kw,
+    )
     ax.add_collection(coll)
     return coll
 

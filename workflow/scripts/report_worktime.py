@@ -15,8 +15,16 @@ with logged(snakemake):
 
     sec = engine_report.section(snakemake.config, "worktime")
     out = snakemake.output
-    args = ["--out-nc", out.nc, "--out-md", out.md, "--out-png", out.png,
-            "--bed-cache", snakemake.params.bed_cache]
+    args = [
+        "--out-nc",
+        out.nc,
+        "--out-md",
+        out.md,
+        "--out-png",
+        out.png,
+        "--bed-cache",
+        snakemake.params.bed_cache,
+    ]
     if sec.get("quick", False):
         args.append("--quick")
     if "seed" in sec:
