@@ -72,5 +72,24 @@ crater:
       values: [1, 2, 4, 7, 10, 15, 20, 25, 30, 40, 50, 100]
       params: {n: 5000}
       members: 12
+    # fixed energy: 1/2 M v0^2 of the paper's point (M = 25 m, v0 = 5), so v0 = 5 sqrt(25/M)
+    # (hard disks without gravity have no time scale: this equals the fixed-speed scan up to
+    # the TC contact time, README)
+    energy_mass:
+      vary: mass_ratio
+      values:
+        - {mass_ratio: 1, v0: 25.0}
+        - {mass_ratio: 2, v0: 17.6776695297}
+        - {mass_ratio: 4, v0: 12.5}
+        - {mass_ratio: 7, v0: 9.4491118252}
+        - {mass_ratio: 10, v0: 7.9056941504}
+        - {mass_ratio: 15, v0: 6.4549722437}
+        - {mass_ratio: 20, v0: 5.5901699437}
+        - {mass_ratio: 25, v0: 5.0}
+        - {mass_ratio: 30, v0: 4.5643546459}
+        - {mass_ratio: 40, v0: 3.9528470752}
+        - {mass_ratio: 50, v0: 3.5355339059}
+        - {mass_ratio: 100, v0: 2.5}
+      members: 16
   animation: {member: 0, snapshots: 80, fps: 16}   # the GIF: the paper's point
   params: {n: 1000, v0: 5, energy_fraction: 0.1, tc: 1.0e-6}

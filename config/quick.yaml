@@ -32,5 +32,9 @@ crater:
     # the named sweeps of config.yaml at quick sizes (same rules)
     n5000_radius: {vary: radius_ratio, values: [2, 10], params: {n: 500}, members: 2}
     n5000_mass: {vary: mass_ratio, values: [5, 25], params: {n: 500}, members: 2}
+    energy_mass:
+      vary: mass_ratio
+      values: [{mass_ratio: 4, v0: 12.5}, {mass_ratio: 25, v0: 5.0}]
+      members: 2
   animation: {member: 0, snapshots: 20, fps: 10}
   params: {n: 200}

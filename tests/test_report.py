@@ -47,6 +47,12 @@ REPORTED = [
     ("figures/fig4_energy_decay.png", "fig4.rst", FIGURES, "Fig. 4: energy decay"),
     ("figures/fig5_crater_bed.png", "fig5.rst", FIGURES, "Fig. 5: crater bed"),
     ("figures/fig6_crater_size.png", "fig6.rst", FIGURES, "Fig. 6: crater size"),
+    (
+        "figures/fig6b_crater_sizes.png",
+        "fig6b.rst",
+        FIGURES,
+        "Fig. 6b: two bed sizes, fixed energy",
+    ),
     ("figures/crater_impact.gif", "crater_gif.rst", FIGURES, "Crater animation"),
     ("reports/error_vs_runtime.png", "error_vs_runtime_png.rst", REPORTS, "Error against run time"),
     ("reports/error_vs_runtime.md", "error_vs_runtime_md.rst", REPORTS, "Error against run time"),

@@ -42,6 +42,7 @@ FIGURES = [
     "fig4_energy_decay",
     "fig5_crater_bed",
     "fig6_crater_size",
+    "fig6b_crater_sizes",
 ]
 
 
@@ -164,7 +165,8 @@ def test_changed_sweep_value_reruns_only_its_point(project, tmp_path):
     counts = job_counts(snakemake(project, "-n", extra_config=[changed]))
     # one job runs every member of the new point
     assert counts.pop("crater_point") == 1
-    assert set(counts) <= {"all", "merge_crater_sweep", "fig6_crater_size", "fig5_crater_bed"}
+    downstream = {"all", "merge_crater_sweep", "fig6_crater_size", "fig6b_crater_sizes"}
+    assert set(counts) <= downstream | {"fig5_crater_bed"}
     assert counts.get("merge_crater_sweep") == 1
 
 

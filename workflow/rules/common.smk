@@ -351,7 +351,7 @@ wildcard_constraints:
     mass_ratio=NUMBER,
     radius_ratio=NUMBER,
     xi=NUMBER,
-    extra=rf"(/[a-z_]+~{NUMBER})*",
+    extra=rf"(/[a-z_][a-z0-9_]*~{NUMBER})*",  # v0~12.5 too
 
 
 def out(path):
@@ -458,4 +458,6 @@ def report_targets():
 
 
 def all_targets():
-    return merged_datasets() + figure_files() + report_targets()
+    # figure 6b (science.smk, included after this file) where the config has named sweeps
+    science = figure("fig6b_crater_sizes") if globals().get("SCIENCE_SWEEPS") else []
+    return merged_datasets() + figure_files() + science + report_targets()

@@ -32,7 +32,7 @@ rule fig6b_crater_sizes:
         sweeps=[out(f"crater/{stem}_sweep.nc") for stem in SCIENCE_CURVES],
         plotting=PLOTTING,
     output:
-        figure("fig6b_crater_sizes"),
+        report_figure("fig6b_crater_sizes", "fig6b", "Fig. 6b: two bed sizes, fixed energy"),
     log:
         f"{LOGS}/figures/fig6b_crater_sizes.log",
     params:
