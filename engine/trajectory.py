@@ -21,9 +21,10 @@ interpolation), stored in double precision:
   ``particles.mass``; ``particles.types`` one name per species (``S0``, ``S1``, ...; ``A``
   without species, or names given by the writer) and ``particles.typeid`` the species;
 * ``log/hardisks/time`` (the simulated time), ``log/hardisks/origin``,
-  ``log/hardisks/boundary`` (0 walls, 1 periodic, 2 open: GSD itself has no notion of walls,
-  readers treat the box as periodic), ``log/hardisks/pp_collisions`` and
-  ``log/hardisks/events`` when known.
+  ``log/hardisks/boundary`` (0 walls, 1 periodic, 2 open, 3 periodic_x: periodic in x with
+  walls at y = 0 and H; GSD itself has no notion of walls, readers treat the box as
+  periodic), ``log/hardisks/gravity`` (g along −y, only in frames of a run under gravity),
+  ``log/hardisks/pp_collisions`` and ``log/hardisks/events`` when known.
 
 The ``gsd`` package is maintained by HOOMD-blue's authors (``gsd.hoomd.open`` reads the file
 back frame by frame).
@@ -38,7 +39,7 @@ import numpy as np
 
 from .io import atomic_path
 
-BOUNDARY_CODES = {"walls": 0, "periodic": 1, "open": 2}
+BOUNDARY_CODES = {"walls": 0, "periodic": 1, "open": 2, "periodic_x": 3}
 
 #: the largest number of sample times :meth:`GSDWriter.times` hands to a run with no end time
 MAX_FRAMES = 100_000
@@ -77,6 +78,8 @@ def frame(state, *, step=0, types=None, typeid=None, pp_collisions=None, events=
     f.log["hardisks/time"] = np.array([float(state.time)])
     f.log["hardisks/origin"] = np.array([0.5 * W, 0.5 * H])
     f.log["hardisks/boundary"] = np.array([BOUNDARY_CODES[state.boundary]], np.int8)
+    if getattr(state, "gravity", 0.0) != 0.0:
+        f.log["hardisks/gravity"] = np.array([float(state.gravity)])
     if pp_collisions is not None:
         f.log["hardisks/pp_collisions"] = np.array([int(pp_collisions)], np.int64)
     if events is not None:
@@ -206,6 +209,7 @@ def write_dataset_frames(ds, path) -> int:
                 H,
                 float(t),
                 boundary,
+                float(ds.attrs.get("gravity", 0.0)),
             )
             w.append(st, events=None if ev is None else int(ev[i]))
         return w.frames
