@@ -92,35 +92,41 @@ def remove_stale(path: Path) -> list[Path]:
     return gone
 
 
-def check_writable(path) -> Path:
+def _temporary(p: Path, folder: Path) -> str:
+    """A new empty temporary file for ``p`` in ``folder`` (closed); a folder that refuses it
+    (permissions, ACLs, a read-only mount, a full disk) is an :class:`InputError`."""
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.{os.getpid()}-", suffix=PARTIAL, dir=folder)
+    except OSError as exc:
+        raise InputError(f"cannot write {p}: {exc.strerror}") from None
+    os.close(fd)
+    return tmp
+
+
+def check_writable(path, probe: bool = True) -> Path:
     """Raise :class:`InputError` unless ``path`` names a file that can be written.
 
     Called before any long work, so that a bad ``--out`` costs nothing: the path must be
     non-empty, not a folder, and its folder (or the nearest existing parent, where the
-    missing folders would be made) must be a writable folder.
+    missing folders would be made) must be a writable folder.  With ``probe`` an existing
+    folder is tried with the temporary file the write will make.
     """
     if path is None or str(path).strip() == "":
         raise InputError("the output path is empty")
     p = Path(path)
     if p.is_dir():
         raise InputError(f"output path {p} is a folder, not a file")
-    parent = p.parent if str(p.parent) else Path(".")
+    folder = p.parent if str(p.parent) else Path(".")
+    parent = folder
     while not parent.exists():
         parent = parent.parent
     if not parent.is_dir():
         raise InputError(f"cannot write {p}: {parent} is not a folder")
-    if parent == (p.parent if str(p.parent) else Path(".")):
-        # the folder exists: try what the write will do (permissions, ACLs, read-only mounts)
-        try:
-            fd, probe = tempfile.mkstemp(
-                prefix=f".{p.name}.{os.getpid()}-", suffix=PARTIAL, dir=parent
-            )
-        except OSError as exc:
-            raise InputError(f"cannot write {p}: {exc.strerror}") from None
-        os.close(fd)
-        os.unlink(probe)
-    elif not os.access(parent, os.W_OK | os.X_OK):
-        raise InputError(f"cannot write {p}: folder {parent} is not writable")
+    if parent != folder:
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise InputError(f"cannot write {p}: folder {parent} is not writable")
+    elif probe:
+        os.unlink(_temporary(p, folder))
     return p
 
 
@@ -132,15 +138,12 @@ def atomic_path(path: str | os.PathLike):
     untouched.  Writers must not rely on the temporary file's extension (pass the format to
     the writer explicitly).
     """
-    path = check_writable(path)
+    path = check_writable(path, probe=False)  # the temporary file below is the probe
     folder = path.parent if str(path.parent) else Path(".")
     folder.mkdir(parents=True, exist_ok=True)
     remove_stale(path)
     with catch_signals():
-        fd, tmp = tempfile.mkstemp(
-            prefix=f".{path.name}.{os.getpid()}-", suffix=PARTIAL, dir=folder
-        )
-        os.close(fd)
+        tmp = _temporary(path, folder)
         try:
             yield Path(tmp)
             os.chmod(tmp, _umask_mode())
