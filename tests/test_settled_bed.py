@@ -16,11 +16,12 @@ import numpy as np
 import pytest
 
 from engine import run
+from engine.build import source_hash
 from engine.errors import InputError
 from engine.packing import parse_request_path, request_command
 from engine.packing import settle as S
 from engine.packing.balance import state_balance
-from engine.packing.cache import SEAL, read_attrs
+from engine.packing.cache import code_hash, read_attrs, seal
 from engine.theory import gravity_crater
 
 N_BED = 500
@@ -161,31 +162,109 @@ def test_bed_woken_whole_stays_where_it_is(bed):
     assert moved.max() < height / spec.radius * S.RELAX_GAP * S.gap_tolerance(spec)
 
 
-def test_a_cached_bed_without_a_force_balance_is_made_again(bed, tmp_path, monkeypatch, capsys):
-    """A bed cached before beds were relaxed (no balance record) is made again, with a note;
-    a sealed bed whose record was edited is refused."""
+def _copy_with(path, dest, **attrs):
+    """A copy of the bed file ``path`` at ``dest`` with ``attrs`` set (None: deleted) and
+    sealed again: a file the cache would take but for what it records."""
     import shutil
 
     import netCDF4
 
+    shutil.copy(path, dest)
+    with netCDF4.Dataset(dest, "a") as ds:
+        for k, v in attrs.items():
+            if v is None:
+                ds.delncattr(k)
+            else:
+                ds.setncattr(k, v)
+    seal(dest)
+    return dest
+
+
+def test_a_bed_records_the_code_that_made_it(bed):
     st, path = bed
-    spec = S.settle_spec(N_BED, 1, width=60)
+    attrs = read_attrs(path)
+    assert attrs[S.BED_CODE] == S.bed_code() == code_hash("packing/settle.py")
+    assert re.fullmatch(r"[0-9a-f]{12}", attrs[S.BED_CODE])
+    assert attrs["engine_source_hash"] == source_hash()
+
+
+@pytest.mark.parametrize("made_by", ["0123456789ab", None])
+def test_a_cached_bed_of_other_code_is_refused(bed, tmp_path, monkeypatch, made_by):
+    """A cached bed whose recorded code is not this code's (another hash, or none: made
+    before beds recorded it) is refused in one line naming the file and both codes; it is
+    neither used nor made again over (the file is left as it was)."""
+    st, path = bed
+    old = _copy_with(path, tmp_path / path.name, **{S.BED_CODE: made_by})
+    before = old.read_bytes()
+
+    def no_make(spec_):
+        raise AssertionError("a bed of other code was made again")
+
+    monkeypatch.setattr(S, "make_settled_bed", no_make)
+    with pytest.raises(InputError) as e:
+        S.get_settled_bed(N_BED, 1, root=tmp_path, width=60)
+    msg = str(e.value)
+    assert "\n" not in msg and str(old) in msg and S.bed_code() in msg
+    assert (made_by or f"no {S.BED_CODE}") in msg and "remove it" in msg
+    assert old.read_bytes() == before
+    # given by its path, a bed is used whatever made it: its file says what
+    assert np.array_equal(S.load_settled_bed(old).x, st.x)
+
+
+def test_an_edited_cached_bed_is_refused(bed, tmp_path):
+    import shutil
+
+    import netCDF4
+
+    _, path = bed
     old = tmp_path / path.name
     shutil.copy(path, old)
-    with netCDF4.Dataset(old, "a") as ds:
-        for k in [k for k in ds.ncattrs() if k.startswith("balance_") or k == SEAL]:
-            ds.delncattr(k)
-    made = []
-
-    def fake_make(spec_):  # the fixture's bed stands for a new one: the test is the cache's
-        made.append(spec_)
-        return st, dict(read_attrs(path)), S.bed_profiles(st, spec.radius)
-
-    monkeypatch.setattr(S, "make_settled_bed", fake_make)
-    S.get_settled_bed(N_BED, 1, root=tmp_path, width=60)
-    assert made == [spec] and "without a force balance" in capsys.readouterr().err
-    assert "balance_residual" in read_attrs(old)
     with netCDF4.Dataset(old, "a") as ds:
         ds.setncattr("balance_residual", 0.0)
     with pytest.raises(InputError, match="no longer match its seal"):
         S.get_settled_bed(N_BED, 1, root=tmp_path, width=60)
+
+
+def test_the_command_line_refuses_a_bed_of_other_code(bed, tmp_path):
+    _, path = bed
+    old = _copy_with(path, tmp_path / path.name, **{S.BED_CODE: "0123456789ab"})
+    p = subprocess.run(
+        [sys.executable, "-m", "engine", "make", str(old)], capture_output=True, text=True
+    )
+    assert p.returncode == 2 and p.stderr.count("\n") == 1, p.stderr
+    assert p.stderr.startswith("error: ") and "0123456789ab" in p.stderr
+
+
+def test_the_code_hash_follows_statements_not_comments(tmp_path, monkeypatch):
+    """code_hash reads the modules a bed's making imports, transitively: a comment, a
+    docstring or the layout changes nothing; a constant of the relaxation, a statement of a
+    kernel two imports away, or a module that a module imports changes it; a module outside
+    (a scene) does not count."""
+    import shutil
+
+    from engine.packing import cache
+
+    pkg = tmp_path / "engine"
+    shutil.copytree(cache.PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(cache, "PACKAGE", pkg)
+    code = cache.code_hash.__wrapped__  # no per-process cache: the files change here
+
+    def edit(rel, old, new):
+        f = pkg / rel
+        src = f.read_text()
+        assert old in src
+        f.write_text(src.replace(old, new, 1))
+
+    base = code("packing/settle.py")
+    assert base == code_hash("packing/settle.py")  # the copy is the package
+    edit("resting.py", '"""', '"""A docstring changed. ')
+    edit("packing/settle.py", "RELAX_GAP = 0.1\n", "RELAX_GAP = 0.1  # a comment\n\n\n")
+    edit("scenes/gravity_crater.py", "import math", "import math\nX = 1")
+    assert code("packing/settle.py") == base
+    edit("packing/settle.py", "RELAX_GAP = 0.1", "RELAX_GAP = 0.2")
+    assert code("packing/settle.py") != base
+    edit("packing/settle.py", "RELAX_GAP = 0.2", "RELAX_GAP = 0.1")
+    assert code("packing/settle.py") == base
+    # resting.py: a kernel of the pour, imported by the loop that simulate imports
+    edit("resting.py", "import numpy as np", "import numpy as np\nX = 1")
+    assert code("packing/settle.py") != base

@@ -10,16 +10,23 @@ A cached file is used only when it still hashes to its seal: a cache read
 seals were recorded), and says so in one line; a settled bed that does not is refused with
 its path (:func:`read_cached`).  A file given by its path (``hardisks crater --bed``) may
 have been edited on purpose: it is used after the full check.
+
+What made a file is part of what it is: :func:`code_hash` names the code a file's making runs
+(its module and every engine module that imports, transitively, without comments and
+docstrings), and a settled bed records it (:mod:`engine.packing.settle`).
 """
 
 from __future__ import annotations
 
+import ast
+import functools
 import hashlib
 from pathlib import Path
 
 import netCDF4
 import numpy as np
 
+from ..build import PACKAGE
 from ..errors import InputError
 from ..io import atomic_path
 from ..limits import note
@@ -33,6 +40,78 @@ SEAL = "bed_sha256"
 
 class StaleCache(InputError):
     """A cached file whose contents no longer hash to its seal (edited or damaged)."""
+
+
+def _imported(path: Path, node) -> list[Path]:
+    """The engine modules (files) an import statement in ``path`` names: a relative import
+    or one of ``engine.*``; a name imported from a package is its submodule when there is
+    one, else the package's ``__init__.py``."""
+    if isinstance(node, ast.Import):
+        return [
+            f for a in node.names if a.name.startswith("engine.")
+            for f in _module_files(a.name.split(".")[1:], [])
+        ]  # fmt: skip
+    if node.level == 0:
+        if not (node.module or "").startswith("engine"):
+            return []
+        base = node.module.split(".")[1:]
+    else:
+        here = list(path.parent.relative_to(PACKAGE).parts)
+        up = len(here) - (node.level - 1)
+        if up < 0:
+            return []
+        base = here[:up] + (node.module.split(".") if node.module else [])
+    return _module_files(base, [a.name for a in node.names])
+
+
+def _module_files(base: list[str], names: list[str]) -> list[Path]:
+    d = PACKAGE.joinpath(*base)
+    if d.with_suffix(".py").is_file():
+        return [d.with_suffix(".py")]
+    if not (d / "__init__.py").is_file():
+        return []
+    subs = [n for n in names if (d / f"{n}.py").is_file() or (d / n / "__init__.py").is_file()]
+    out = [f for n in subs for f in _module_files([*base, n], [])]
+    return out if names and len(subs) == len(names) else [*out, d / "__init__.py"]
+
+
+@functools.cache
+def code_hash(module: str) -> str:
+    """SHA-256 (first 12 hex digits) of the code that running ``module`` (a path relative to
+    ``engine/``, e.g. ``packing/settle.py``) can execute: that module and every engine module
+    it imports, transitively (any import statement, in a function too), in path order, each
+    as its path and its syntax tree written back as source without docstrings
+    (:func:`ast.unparse`).  Comments, docstrings and layout do not count; any change of a
+    statement, a constant or a kernel does.  Computed once per process: the code a process
+    runs does not change under it."""
+    todo, trees = [PACKAGE / module], {}
+    while todo:
+        p = todo.pop()
+        if p in trees:
+            continue
+        trees[p] = ast.parse(p.read_text(), str(p))
+        for node in ast.walk(trees[p]):
+            if isinstance(node, ast.Import | ast.ImportFrom):
+                todo += _imported(p, node)
+            elif isinstance(node, _DOCUMENTED) and node.body and _is_docstring(node.body[0]):
+                node.body = node.body[1:] or [ast.Pass()]
+    h = hashlib.sha256(b"hardisks code v1: modules without docstrings, unparsed\n")
+    for p in sorted(trees):
+        h.update(f"module {p.relative_to(PACKAGE).as_posix()}\n".encode())
+        h.update(ast.unparse(trees[p]).encode())
+    return h.hexdigest()[:12]
+
+
+#: the nodes a docstring documents (its first statement, a bare string)
+_DOCUMENTED = (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)
+
+
+def _is_docstring(stmt) -> bool:
+    return (
+        isinstance(stmt, ast.Expr)
+        and isinstance(stmt.value, ast.Constant)
+        and isinstance(stmt.value.value, str)
+    )
 
 
 def read_attrs(path) -> dict:

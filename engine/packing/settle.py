@@ -9,9 +9,11 @@ never a bed).  The rested pour is then relaxed to a mechanical equilibrium of fr
 disks (:func:`relax`: FIRE on soft disks under gravity, :func:`engine.packing.fire.relax_bed`)
 and its force balance measured on contacts with gap ≤ V²/g (:mod:`engine.packing.balance`);
 a bed that does not balance to ``BALANCE_MAX`` of its weight, or that has a disk without
-support, is an error.  :func:`get_settled_bed` loads the cached bed of a request or makes it;
-the file name (``settled_n{N}_w{W/r}_seed{seed}...nc``) says what made it.  Why two sizes,
-the rules, the file and the measured beds: the documentation (Beyond the paper: Gravity).
+support, is an error.  :func:`get_settled_bed` loads the cached bed of a request or makes it:
+the file name (``settled_n{N}_w{W/r}_seed{seed}...nc``) says what was asked, the file's
+``bed_code_hash`` which code made it (:func:`bed_code`), and a cached bed is used only when
+both are this request's and this code's.  Why two sizes, the rules, the file and the
+measured beds: the documentation (Beyond the paper: Gravity).
 """
 
 from __future__ import annotations
@@ -31,14 +33,13 @@ from ..cells import closest_pair, first_overlap
 from ..errors import InputError
 from ..filenames import DEFAULT_ROOT, NamedRequest, num_text
 from ..io import atomic_path
-from ..limits import note
 from ..simulate import run
 from ..state import State, make_state, write_state
 from ..theory import crater as crater_theory
 from ..theory import gravity_crater
 from ..tolerances import OVERLAP_TOL
 from .balance import state_balance
-from .cache import StaleCache, read_attrs, read_cached, seal
+from .cache import code_hash, read_attrs, read_cached, seal
 from .fire import relax_bed
 from .make import GENERATOR, content_hash, initial_velocities, labels, seeded_streams
 from .request import DEFAULT_TIME_BUDGET, finite, integer
@@ -75,8 +76,8 @@ RELAX_GAP = 0.1
 RELAX_SHRINK = 3.0
 #: the balance is also reported on contacts with gaps up to this many tolerances
 BALANCE_WIDE = 10.0
-#: the attribute every bed made by relaxation carries (a bed without it is made again)
-BALANCE_ATTR = "balance_residual"
+#: the attribute that records the code that made a bed (:func:`bed_code`)
+BED_CODE = "bed_code_hash"
 
 _DEFAULTS = {
     "width": 100.0,
@@ -423,6 +424,7 @@ def make_settled_bed(
     relaxed bed overlaps, does not balance or is not at rest.
     """
     t0 = time.perf_counter()
+    code = bed_code()  # the code as this process read it, before the long work
     st, rsa = pour_state(spec, time_budget)
     rules = run_rules(spec)
     guard = int(max_events_per_disk) * spec.n
@@ -481,6 +483,7 @@ def make_settled_bed(
         "generation_seconds": time.perf_counter() - t0,
         "engine_version": __version__,
         "engine_source_hash": source_hash(),
+        BED_CODE: code,
         **rsa,
     }
     return bed, attrs, prof
@@ -520,14 +523,42 @@ def write_settled_bed(path, st: State, attrs: dict, prof: dict) -> None:
         seal(tmp)  # every variable and attribute: an edited cached bed is refused (cache)
 
 
+def bed_code() -> str:
+    """The code that makes a bed: :func:`engine.packing.cache.code_hash` of this module and
+    every engine module it imports (the kernels of the pour and of the relaxation, the
+    relaxation's stages, the force balance, the profiles), comments and docstrings left out.
+    What a fresh bed is depends on the request and on this code alone (numpy's PCG64
+    streams are fixed by the seed; the library versions are recorded, not compared)."""
+    return code_hash("packing/settle.py")
+
+
+def check_bed_code(path, attrs: dict) -> None:
+    """Refuse (:class:`InputError`, one line) a cached bed that this code did not make: its
+    ``bed_code_hash`` differs from :func:`bed_code`, or it records none.  Refused, never made
+    again over it: a bed is what other results were computed on, and a bed made again in
+    place would leave them pointing at another bed."""
+    made = attrs.get(BED_CODE)
+    if made == bed_code():
+        return
+    engine = f"hardisks {attrs.get('engine_version', '?')}, engine source " + str(
+        attrs.get("engine_source_hash", "?")
+    )
+    what = f"{BED_CODE} {made}" if made is not None else f"no {BED_CODE}"
+    raise InputError(
+        f"{path}: a cached bed made by other code ({what}; {engine}), not by this code "
+        f"({BED_CODE} {bed_code()}): remove it, then make it again with this code "
+        f"(hardisks make {path}; the pipeline makes a missing bed)"
+    )
+
+
 def load_settled_bed(path, expect_name=None) -> State:
     """Read a settled bed and check it (no overlap, every disk resting) unless its content
     hash still matches what was checked when it was made.  A cache read (``expect_name``)
-    refuses a bed that records no force balance (:class:`StaleCache`: made before beds were
-    relaxed)."""
-    if expect_name is not None and BALANCE_ATTR not in read_attrs(path):
-        raise StaleCache(f"{path}: a settled bed without a force balance ({BALANCE_ATTR})")
+    also refuses a bed this code did not make (:func:`check_bed_code`); a bed given by its
+    path is used whatever made it (its file says what)."""
     st, _, verified = read_cached(path, expect_name)
+    if expect_name is not None:
+        check_bed_code(path, read_attrs(path))
     if not verified:
         check_bed_overlap(st, str(path))
     if st.resting is None or not np.all(st.resting):
@@ -536,16 +567,13 @@ def load_settled_bed(path, expect_name=None) -> State:
 
 
 def get_settled_bed(n, seed, *, root=DEFAULT_ROOT, **options) -> State:
-    """The settled bed of this request from the cache ``root``: made once, then loaded."""
+    """The settled bed of this request from the cache ``root``: made once by this code, then
+    loaded; a cached file that is not this request's, not this code's (:func:`check_bed_code`)
+    or no longer matches its seal is refused with its path, never used and never replaced."""
     spec = settle_spec(n, seed, **options)
     path = spec.path(root)
     if path.exists():
-        try:
-            return load_settled_bed(path, expect_name=spec.name)
-        except StaleCache as e:
-            if BALANCE_ATTR in read_attrs(path):
-                raise  # edited or damaged: refused, never made again over it
-            note(f"{e}; made again")
+        return load_settled_bed(path, expect_name=spec.name)
     st, attrs, prof = make_settled_bed(spec)
     write_settled_bed(path, st, attrs, prof)
     return st
