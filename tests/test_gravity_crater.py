@@ -347,7 +347,7 @@ def test_chi2_p_values_of_true_power_laws_are_uniform():
 def test_fit_series_stops_at_saturation_and_counts_unresolved():
     """Means growing as E^0.5 for four energies, then flat: the fit range is the first four;
     a NaN member (crater not resolved) is counted and its point left out of the fit."""
-    from engine.scenes.gravity_sweep import fit_series, saturation_prefix
+    from engine.scenes.gravity_sweep import fit_points, fit_series, saturation_prefix
 
     E = np.array([1e2, 3e2, 1e3, 3e3, 1e4, 3e4])
     base = 2.0 * np.minimum(E, 3e3) ** 0.5
@@ -358,10 +358,15 @@ def test_fit_series_stops_at_saturation_and_counts_unresolved():
     assert f["range"]["points"] == 4
     assert f["range"]["exponent"] == pytest.approx(0.5, abs=1e-9)
     assert f["all"]["points"] == 6 and f["all"]["p_value"] < 1e-6  # the flat tail rejects it
+    usable, fitted = fit_points(vals)  # which energies, for the figure
+    assert usable.all() and fitted.tolist() == [True] * 4 + [False] * 2
     vals[0, 3] = np.nan
     f = fit_series(E, vals)
     assert list(f["unresolved"]) == [1, 0, 0, 0, 0, 0]
     assert f["range"]["points"] == 3  # E = 100 left out; 300, 1000, 3000 before saturation
+    usable, fitted = fit_points(vals)
+    assert usable.tolist() == [False] + [True] * 5
+    assert fitted.tolist() == [False, True, True, True, False, False]
 
 
 # ----------------------------------------------------------------------------- drag laws

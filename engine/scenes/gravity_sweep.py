@@ -61,23 +61,38 @@ def saturation_prefix(mean, sem):
     return len(mean)
 
 
+def fit_points(values):
+    """(usable, in_range) over the energies of one measure (values: energy × member, energies
+    ascending) (:data:`FIT_METHOD`): the points the fit of every point uses (every member
+    resolved, a positive mean with a positive standard error) and the usable points before
+    saturation (:func:`saturation_prefix`), the range fit's; ``in_range`` is all False when
+    fewer than three points lie before saturation."""
+    mean, sem, cnt = member_stats(values)
+    full = cnt == np.shape(values)[-1]
+    usable = full & (cnt > 1) & np.isfinite(sem) & (sem > 0) & (mean > 0)
+    idx = np.flatnonzero(usable)
+    in_range = np.zeros_like(usable)
+    k = saturation_prefix(mean[idx], sem[idx]) if idx.size >= 3 else 0
+    if k >= 3:
+        in_range[idx[:k]] = True
+    return usable, in_range
+
+
 def fit_series(E, values):
-    """Fits of one measure (values: energy × member) against E (:data:`FIT_METHOD`).
+    """Fits of one measure (values: energy × member) against E (:data:`FIT_METHOD`), over
+    the points of :func:`fit_points`.
 
     Returns {"range": the fit before saturation or None, "all": the fit of every usable point
     or None, "unresolved": NaN members per energy}."""
     E = np.asarray(E, dtype=np.float64)
     mean, sem, cnt = member_stats(values)
-    full = cnt == np.shape(values)[-1]
-    ok = full & (cnt > 1) & np.isfinite(sem) & (sem > 0) & (mean > 0)
+    usable, in_range = fit_points(values)
     out = {"unresolved": np.shape(values)[-1] - cnt, "range": None, "all": None}
-    idx = np.flatnonzero(ok)
-    if idx.size < 3:
+    if np.count_nonzero(usable) < 3:
         return out
-    out["all"] = power_law_fit(E[idx], mean[idx], sem[idx])
-    k = saturation_prefix(mean[idx], sem[idx])
-    if k >= 3:
-        out["range"] = power_law_fit(E[idx[:k]], mean[idx[:k]], sem[idx[:k]])
+    out["all"] = power_law_fit(E[usable], mean[usable], sem[usable])
+    if in_range.any():
+        out["range"] = power_law_fit(E[in_range], mean[in_range], sem[in_range])
     return out
 
 

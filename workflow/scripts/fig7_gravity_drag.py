@@ -8,7 +8,8 @@ middle one), with the two laws fitted to every energy at once: constant decelera
 (Pica Ciamarra et al., PRL 92, 194301 (2004): u = u_c − 2 (v_c / τ) ζ, dashed) and inertial
 drag plus depth-dependent friction (Katsuragi & Durian, Nature Physics 3, 420 (2007), solid);
 (b) the stop time, first collision to lowest point, against E per R (constant deceleration
-∝ v_c: one τ for every E, the horizontal lines); (c) τ fitted to each energy alone; (d) the
+∝ v_c: one τ for every E, the horizontal lines), each size's rms residuals of the two laws in
+the legend; (c) τ fitted to each energy alone; (d) the
 final depth below contact, measured, and the Katsuragi–Durian law's (open symbols) and
 constant deceleration's (v_c τ / 2, crosses)."""
 
@@ -68,8 +69,14 @@ with logged(snakemake):
         a.legend(fontsize=7)
         for i, R in enumerate(radii):
             col = colors[i % len(colors)]
+            rms_c = float(ds["drag_rms_constant"].sel(radius_ratio=R))
+            rms_kd = float(ds["drag_rms_kd"].sel(radius_ratio=R))
             b.plot(
-                E, ds["drag_stop_time"].sel(radius_ratio=R), "o-", color=col, label=f"R = {R:g} r"
+                E,
+                ds["drag_stop_time"].sel(radius_ratio=R),
+                "o-",
+                color=col,
+                label=f"R = {R:g} r: rms of u/u_c, constant {rms_c:.3f}, K–D {rms_kd:.3f}",
             )
             b.axhline(float(ds["drag_tau"].sel(radius_ratio=R)), color=col, ls="--", lw=0.8)
             c.plot(
