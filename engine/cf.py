@@ -32,7 +32,7 @@ import shlex
 import netCDF4
 import numpy as np
 
-from .build import __version__, source_hash
+from .build import __version__, process_source_hash
 
 CONVENTIONS = "CF-1.8"
 
@@ -138,7 +138,8 @@ def history(what: str, previous: str | None = None) -> str:
 
 
 def source() -> str:
-    return f"hardisks {__version__} (engine source {source_hash()}), event-driven hard disks"
+    h = process_source_hash()
+    return f"hardisks {__version__} (engine source {h}), event-driven hard disks"
 
 
 def global_attrs(title: str, what: str, refs=(), previous_history: str | None = None) -> dict:

@@ -1,18 +1,26 @@
 """Nothing silently wrong (issue 22): bad inputs and faults, each run as a user runs it.
 
-Every case runs ``hardisks`` (``python -m engine``) in a subprocess.  The rule: one line on
-stderr, exit status 2, before any long work, and nothing written; or, where the run can go
-on, a result that is right and says what it did.  The device and FIFO cases use a FIFO and
+Every case runs the command line as ``python -m engine ARGS`` does, through
+``engine.cli.main(ARGS)`` in this process (its return value is the exit status; stdout,
+stderr and warnings captured as a terminal shows them), which spares each case the 1.5 s of
+a new interpreter and its kernels; the cases where the process itself matters (a FIFO that a
+wrong open would block on, a closed pipe) and one check that the entry point gives the same
+line and status run ``python -m engine`` in a subprocess.  The rule: one line on stderr, exit
+status 2, before any long work, and nothing written; or, where the run can go on, a result
+that is right and says what it did.  The device and FIFO cases use a FIFO and
 symbolic links made in a temporary folder, never the system's own device files.
 """
 
 from __future__ import annotations
 
+import contextlib
+import io
 import math
 import os
 import stat
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import netCDF4
@@ -21,6 +29,7 @@ import pytest
 from test_edges import gas
 
 from engine import make_state, read_state, write_state
+from engine.cli import main as cli_main
 from engine.limits import available_memory
 from engine.tolerances import (
     LENGTH_MAX,
@@ -32,16 +41,37 @@ from engine.tolerances import (
 )
 
 
-def hardisks(*args, timeout=600, cwd=None):
-    """``hardisks ARGS`` in a subprocess: (status, stdout, stderr)."""
-    p = subprocess.run(
-        [sys.executable, "-m", "engine", *map(str, args)],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        cwd=cwd,
-    )
-    return p.returncode, p.stdout, p.stderr
+def hardisks(*args, timeout=600, cwd=None, process=False):
+    """``hardisks ARGS``: (status, stdout, stderr); in this process through
+    ``engine.cli.main`` (module doc), or with ``process`` in a subprocess (``timeout``)."""
+    argv = [str(a) for a in args]
+    if process:
+        p = subprocess.run(
+            [sys.executable, "-m", "engine", *argv],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            cwd=cwd,
+        )
+        return p.returncode, p.stdout, p.stderr
+    out, err = io.StringIO(), io.StringIO()
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        err.write(warnings.formatwarning(message, category, filename, lineno, line))
+
+    with contextlib.ExitStack() as stack:
+        if cwd is not None:
+            stack.enter_context(contextlib.chdir(cwd))
+        stack.enter_context(contextlib.redirect_stdout(out))
+        stack.enter_context(contextlib.redirect_stderr(err))
+        stack.enter_context(warnings.catch_warnings())
+        warnings.simplefilter("default")  # Python's own filters, not pytest's
+        warnings.showwarning = show
+        try:
+            code = cli_main(argv)
+        except SystemExit as exc:  # argparse: --help (0) and its errors (2)
+            code = exc.code if isinstance(exc.code, int) else int(exc.code is not None)
+    return code, out.getvalue(), err.getvalue()
 
 
 def refused(*args, words=(), nothing=(), **kw) -> str:
@@ -97,7 +127,7 @@ def test_an_output_onto_a_fifo_or_a_link_to_one_is_refused(files, tmp_path):
     for out in (fifo, link):
         refused(
             "run", "--init", files / "s.nc", "--out", out, "--until-time", 0.1,
-            words=("FIFO", "not a regular file"),
+            words=("FIFO", "not a regular file"), process=True, timeout=120,
         )  # fmt: skip
     assert stat.S_ISFIFO(os.lstat(fifo).st_mode) and link.is_symlink()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo", "link.nc"]
@@ -128,6 +158,13 @@ def test_a_link_loop_is_refused(files, tmp_path):
     a.symlink_to(b)
     b.symlink_to(a)
     refused("run", "--init", files / "s.nc", "--out", a, "--until-time", 0.1, words=("loop",))
+
+
+def test_the_entry_point_says_what_main_says(files, tmp_path):
+    """``python -m engine`` exits with main's status and writes main's one line."""
+    args = ("run", "--init", files / "s.nc", "--out", tmp_path / "o.nc", "--max-events", -1)
+    here, there = hardisks(*args), hardisks(*args, process=True)
+    assert here == there and here[0] == 2 and here[2].count("\n") == 1, (here, there)
 
 
 # ============================================================= 2. output or input lost

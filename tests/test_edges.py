@@ -284,6 +284,10 @@ def test_out_in_a_read_only_folder_is_refused_before_running(good_file, tmp_path
 _WRITER = textwrap.dedent("""
     import os, signal, sys, time
     from engine.io import atomic_path
+    # a terminal's dispositions, whatever the test runner inherited (nohup ignores SIGHUP,
+    # a background shell SIGINT): an ignored signal is left ignored, as it must be
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGHUP, signal.SIG_DFL)
     with atomic_path(sys.argv[1]) as tmp:
         tmp.write_bytes(b"half a file")
         print(tmp, flush=True)

@@ -33,8 +33,6 @@ import dataclasses
 import math
 
 import numpy as np
-import scipy.sparse as sp
-from scipy.optimize import linprog
 
 from ..cells import near_pairs
 from ..errors import InputError
@@ -112,6 +110,11 @@ def contacts(x, y, radius, box_width, box_height, boundary, tol):
 
 def _solve(n, ci, cj, ux, uy, weight):
     """f ≥ 0 minimising Σ |A f − w|₁ (module doc), w = (0, m_i g); returns (f, net)."""
+    # scipy.optimize costs 0.3–0.6 s to import, in every job that imports the packings
+    # (every crater member); only a bed's balance check solves the program
+    import scipy.sparse as sp
+    from scipy.optimize import linprog
+
     nc = ci.size
     pair = cj >= 0
     scale = float(np.mean(weight))

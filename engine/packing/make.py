@@ -9,7 +9,7 @@ import time
 
 import numpy as np
 
-from ..build import __version__, source_hash
+from ..build import __version__, process_source_hash
 from ..cells import closest_pair, outside
 from ..errors import InputError
 from ..limits import check_memory
@@ -227,7 +227,7 @@ def make_packing(
         "min_wall_gap_ratio": wall_ratio,
         "generation_seconds": time.perf_counter() - t_start,
         "engine_version": __version__,
-        "engine_source_hash": source_hash(),
+        "engine_source_hash": process_source_hash(),
         **method_info,
     }
     return st, attrs
