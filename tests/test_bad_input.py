@@ -1,11 +1,8 @@
 """Nothing silently wrong (issue 22): bad inputs and faults, each run as a user runs it.
 
-Every case runs the command line as ``python -m engine ARGS`` does, through
-``engine.cli.main(ARGS)`` in this process (its return value is the exit status; stdout,
-stderr and warnings captured as a terminal shows them), which spares each case the 1.5 s of
-a new interpreter and its kernels; the cases where the process itself matters (a FIFO that a
-wrong open would block on, a closed pipe) and one check that the entry point gives the same
-line and status run ``python -m engine`` in a subprocess.  The rule: one line on stderr, exit
+Every case runs the command line through tests/command.py's ``hardisks`` (in this process as
+``python -m engine`` runs it; in a subprocess where the process itself matters, and one check
+that the entry point gives the same line and status).  The rule: one line on stderr, exit
 status 2, before any long work, and nothing written; or, where the run can go on, a result
 that is right and says what it did.  The device and FIFO cases use a FIFO and
 symbolic links made in a temporary folder, never the system's own device files.
@@ -13,23 +10,20 @@ symbolic links made in a temporary folder, never the system's own device files.
 
 from __future__ import annotations
 
-import contextlib
-import io
 import math
 import os
 import stat
 import subprocess
 import sys
-import warnings
 from pathlib import Path
 
 import netCDF4
 import numpy as np
 import pytest
+from command import hardisks
 from test_edges import gas
 
 from engine import make_state, read_state, write_state
-from engine.cli import main as cli_main
 from engine.limits import available_memory
 from engine.tolerances import (
     LENGTH_MAX,
@@ -39,39 +33,6 @@ from engine.tolerances import (
     REST_SPEED_MAX,
     RUN_BYTES_PER_DISK,
 )
-
-
-def hardisks(*args, timeout=600, cwd=None, process=False):
-    """``hardisks ARGS``: (status, stdout, stderr); in this process through
-    ``engine.cli.main`` (module doc), or with ``process`` in a subprocess (``timeout``)."""
-    argv = [str(a) for a in args]
-    if process:
-        p = subprocess.run(
-            [sys.executable, "-m", "engine", *argv],
-            capture_output=True,
-            text=True,
-            timeout=timeout,
-            cwd=cwd,
-        )
-        return p.returncode, p.stdout, p.stderr
-    out, err = io.StringIO(), io.StringIO()
-
-    def show(message, category, filename, lineno, file=None, line=None):
-        err.write(warnings.formatwarning(message, category, filename, lineno, line))
-
-    with contextlib.ExitStack() as stack:
-        if cwd is not None:
-            stack.enter_context(contextlib.chdir(cwd))
-        stack.enter_context(contextlib.redirect_stdout(out))
-        stack.enter_context(contextlib.redirect_stderr(err))
-        stack.enter_context(warnings.catch_warnings())
-        warnings.simplefilter("default")  # Python's own filters, not pytest's
-        warnings.showwarning = show
-        try:
-            code = cli_main(argv)
-        except SystemExit as exc:  # argparse: --help (0) and its errors (2)
-            code = exc.code if isinstance(exc.code, int) else int(exc.code is not None)
-    return code, out.getvalue(), err.getvalue()
 
 
 def refused(*args, words=(), nothing=(), **kw) -> str:

@@ -6,12 +6,11 @@ The state-by-state comparison with the O(N²) reference lives in test_vs_naive.p
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
 
 import netCDF4
 import numpy as np
 import pytest
+from command import hardisks
 
 from engine import make_state, read_state, run, write_state
 from engine.cells import first_overlap
@@ -218,12 +217,6 @@ def _modified(src, dst, **changes):
     return dst
 
 
-def _cli(*args):
-    return subprocess.run(
-        [sys.executable, "-m", "engine", *map(str, args)], capture_output=True, text=True
-    )
-
-
 BAD_FILES = {
     "overlap": dict(x=(1, None)),
     "outside": dict(x=(0, 1.5)),
@@ -243,7 +236,7 @@ def test_bad_state_file_is_refused(case, good_file, tmp_path):
         changes = dict(x=(1, st.x[0]), y=(1, st.y[0]))
     bad = _modified(good_file, tmp_path / "bad.nc", **changes)
     out = tmp_path / "out.nc"
-    p = _cli("run", "--init", bad, "--out", out, "--until-time", 1)
+    p = hardisks("run", "--init", bad, "--out", out, "--until-time", 1)
     assert p.returncode == 2, p.stderr
     assert p.stderr.startswith("error: ") and p.stderr.count("\n") == 1, p.stderr
     assert not out.exists() and list(tmp_path.iterdir()) == [bad]
@@ -264,7 +257,7 @@ def test_bad_state_file_is_refused(case, good_file, tmp_path):
 )
 def test_bad_options_are_refused(opts, good_file, tmp_path):
     out = tmp_path / "out.nc"
-    p = _cli("run", "--init", good_file, "--out", out, *opts)
+    p = hardisks("run", "--init", good_file, "--out", out, *opts)
     assert p.returncode == 2, p.stderr
     assert p.stderr.startswith("error: ") and p.stderr.count("\n") == 1, p.stderr
     assert not out.exists()
@@ -272,8 +265,8 @@ def test_bad_options_are_refused(opts, good_file, tmp_path):
 
 def test_cli_run_writes_a_state_file_that_continues(good_file, tmp_path):
     a, b = tmp_path / "a.nc", tmp_path / "b.nc"
-    assert _cli("run", "--init", good_file, "--out", a, "--until-time", 0.1).returncode == 0
-    assert _cli("run", "--init", a, "--out", b, "--until-mean-collisions", 2).returncode == 0
+    assert hardisks("run", "--init", good_file, "--out", a, "--until-time", 0.1).returncode == 0
+    assert hardisks("run", "--init", a, "--out", b, "--until-mean-collisions", 2).returncode == 0
     with netCDF4.Dataset(b) as ds:
         for k in (
             "events",

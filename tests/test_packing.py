@@ -7,12 +7,11 @@ Geometry is checked independently of the module's own grid check: every pair by 
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from command import hardisks
 from stats import assert_close, assert_ks
 
 from engine import __version__, packing, read_state, theory, write_state
@@ -311,15 +310,9 @@ def test_jammed_request_is_refused():
 # ----------------------------------------------------------------------------- command line
 
 
-def run_cli(*args):
-    return subprocess.run(
-        [sys.executable, "-m", "engine", *args], capture_output=True, text=True, timeout=300
-    )
-
-
 def test_cli_pack_and_bad_request(tmp_path):
     out = tmp_path / "gas.nc"
-    res = run_cli(
+    res = hardisks(
         "pack",
         "--n",
         "300",
@@ -346,7 +339,7 @@ def test_cli_pack_and_bad_request(tmp_path):
     assert array_bytes(st) == array_bytes(ref)
 
     bad = tmp_path / "bad.nc"
-    res = run_cli("pack", "--n", "300", "--phi", "0.6", "--method", "rsa", "--out", str(bad))
+    res = hardisks("pack", "--n", "300", "--phi", "0.6", "--method", "rsa", "--out", str(bad))
     assert res.returncode == 2
     assert res.stderr.startswith("error: ") and res.stderr.count("\n") == 1
     assert "dense" in res.stderr and not bad.exists() and res.stdout == ""
@@ -355,7 +348,7 @@ def test_cli_pack_and_bad_request(tmp_path):
 
 def test_cli_crater_from_cache(tmp_path):
     out = tmp_path / "crater.nc"
-    res = run_cli(
+    res = hardisks(
         "crater",
         "--n",
         "500",
@@ -377,7 +370,7 @@ def test_cli_crater_from_cache(tmp_path):
     bed = read_state(packing.crater_bed_path(500, 2, tmp_path / "c"), check=False)
     assert st.n == 501 and array_bytes(bed)[0] == st.x[:-1].tobytes()
     assert st.radius[-1] == pytest.approx(5 * (4 * math.pi * 500) ** -0.5, rel=1e-14)
-    res = run_cli(
+    res = hardisks(
         "crater",
         "--bed",
         str(out),

@@ -5,14 +5,12 @@ the command line's errors, and merging members and sweeps."""
 from __future__ import annotations
 
 import math
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
+from command import hardisks
 from stats import assert_close, assert_ks, ks_critical
 
 from engine import scenes
@@ -63,23 +61,6 @@ PROVENANCE = {
     "stop_reason",
     "created",
 }
-
-
-def _env():
-    env = dict(os.environ)
-    env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
-    return env
-
-
-def _cli(*args, cwd):
-    return subprocess.run(
-        [sys.executable, "-m", "engine", *args],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        env=_env(),
-        timeout=300,
-    )
 
 
 @pytest.fixture(scope="module")
@@ -328,7 +309,7 @@ def test_crater_snapshots(tmp_path, bed_root):
 def test_cli_bad_set_exits_2_and_writes_nothing(tmp_path):
     out = tmp_path / "bad.nc"
     for sets in (["--set", "bogus=1"], ["--set", "n=many"], ["--set", "xi=2"]):
-        r = _cli("scene", "energy_decay", *sets, "--out", str(out), cwd=tmp_path)
+        r = hardisks("scene", "energy_decay", *sets, "--out", str(out), cwd=tmp_path)
         assert r.returncode == 2, r.stderr
         lines = r.stderr.strip().splitlines()
         assert len(lines) == 1 and lines[0].startswith("error: ")
@@ -338,7 +319,7 @@ def test_cli_bad_set_exits_2_and_writes_nothing(tmp_path):
 
 def test_cli_scene_and_show(tmp_path):
     out = tmp_path / "s.nc"
-    r = _cli(
+    r = hardisks(
         "scene",
         "scattering",
         "--set",
@@ -352,10 +333,10 @@ def test_cli_scene_and_show(tmp_path):
     assert r.returncode == 0, r.stderr
     ds = xr.load_dataset(out)
     assert ds.sizes["b"] == 3 and ds.attrs["member"] == 2
-    r = _cli("show", str(out), cwd=tmp_path)
+    r = hardisks("show", str(out), cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert "scene scattering" in r.stdout and "theta_two_body" in r.stdout
-    r = _cli("show", str(tmp_path / "missing.nc"), cwd=tmp_path)
+    r = hardisks("show", str(tmp_path / "missing.nc"), cwd=tmp_path)
     assert r.returncode == 2 and r.stderr.startswith("error: ")
 
 
