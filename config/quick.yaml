@@ -27,11 +27,12 @@ energy_decay:
 crater:
   members: 2
   sweeps:
-    mass_ratio: [1, 25, 50]
-    radius_ratio: [2, 5, 10]
-    xi: [0.3, 0.5, 0.8]
+    # two values a sweep, the paper's point one of them: four points for the three sweeps
+    mass_ratio: [25, 50]
+    radius_ratio: [5, 10]
+    xi: [0.5, 0.8]
     # the named sweeps of config.yaml at quick sizes (same rules)
-    n5000_radius: {vary: radius_ratio, values: [2, 10], params: {n: 500}, members: 2}
+    n5000_radius: {vary: radius_ratio, values: [5, 10], params: {n: 500}, members: 2}
     n5000_mass: {vary: mass_ratio, values: [5, 25], params: {n: 500}, members: 2}
     energy_mass:
       vary: mass_ratio
