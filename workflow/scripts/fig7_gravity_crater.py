@@ -11,7 +11,13 @@ error (from the points' errors), χ²/dof and p in the legend (engine.scenes.gra
 read from the merged file; the points of the fit by its own fit_points).  Guides, through the
 first fitted size's middle: the 2D lifting argument (width and depth ∝ E^1/3, area ∝ E^2/3),
 the 2D strength law (E^1/2, area ∝ E) and the 3D laboratory law D ∝ E^1/4 (Uehara et al.
-2003, Walsh et al. 2003); the penetration against Uehara's d ∝ H^1/3."""
+2003, Walsh et al. 2003); the penetration against Uehara's d ∝ H^1/3.
+
+The log (the rule's log file) gets the fits as a Markdown table: per measure and size the
+exponent b ± its standard error from the points' errors, that error scaled by √(χ²/dof) when
+χ²/dof > 1, the fitted energies, χ²/dof and p, the fit of every usable point's χ²/dof and p,
+and b's distance from 1/3, 1/2 and 1/4 in (scaled) standard errors (the area's from 2/3, 1
+and 1/2; the penetration's from 1/3, 1/2 and Uehara's 1/3)."""
 
 from logs import logged
 
@@ -36,6 +42,13 @@ with logged(snakemake):
         "penetration_depth": ((1 / 3, "E^1/3 (Uehara, 3D)"),),
     }  # fmt: skip
     STYLES = ("--", "-.", ":")
+    #: the laws the log compares each exponent with: lifting, strength (2D), 3D
+    LAWS = {"crater_area": (2 / 3, 1.0, 1 / 2), "penetration_depth": (1 / 3, 1 / 2, 1 / 3)}
+    rows = [
+        "| measure | R / r | b | s.e. | s.e. × √(χ²/dof) | E fitted | χ²/dof | p | all: χ²/dof |"
+        " all: p | (b − lift)/s.e. | (b − strength)/s.e. | (b − 3D)/s.e. |",
+        "|---" * 13 + "|",
+    ]
 
     P.setup()
     import matplotlib.pyplot as plt
@@ -73,8 +86,19 @@ with logged(snakemake):
                 )
                 if mid is None:
                     mid = (np.sqrt(lo * hi), A * np.sqrt(lo * hi) ** b)
+                scaled = se * np.sqrt(max(1.0, chi2 / dof)) if dof > 0 else np.nan
+                dist = [f"{(b - law) / scaled:+.1f}" for law in LAWS.get(m, (1 / 3, 1 / 2, 1 / 4))]
+                chi2_all = float(ds[f"{m}_chi2_all"].sel(radius_ratio=R))
+                dof_all = int(ds[f"{m}_dof_all"].sel(radius_ratio=R))
+                rows.append(
+                    f"| {m} | {R:g} | {b:.3f} | {se:.3f} | {scaled:.3f} | {lo:.4g}–{hi:.4g} "
+                    f"({int(fitted.sum())}) | {chi2:.2f}/{dof} | {p:.3g} | "
+                    f"{chi2_all:.2f}/{dof_all} | {float(ds[f'{m}_p_all'].sel(radius_ratio=R)):.3g}"
+                    f" | {' | '.join(dist)} |"
+                )
             else:
                 label += ": no fit (fewer than 3 points before saturation)"
+                rows.append(f"| {m} | {R:g} | no fit |" + " |" * 10)
             ax.errorbar(x[fitted], mean[fitted], yerr=err[fitted], fmt="o", color=c, ms=4,
                         label=label, zorder=3)  # fmt: skip
             rest = ~fitted & np.isfinite(mean)
@@ -106,3 +130,4 @@ with logged(snakemake):
     )
     fig.tight_layout(rect=(0, 0, 1, 0.96))
     P.save(fig, snakemake.output)
+    print("\n".join(rows))

@@ -11,7 +11,9 @@ drag plus depth-dependent friction (Katsuragi & Durian, Nature Physics 3, 420 (2
 ∝ v_c: one τ for every E, the horizontal lines), each size's rms residuals of the two laws in
 the legend; (c) τ fitted to each energy alone; (d) the
 final depth below contact, measured, and the Katsuragi–Durian law's (open symbols) and
-constant deceleration's (v_c τ / 2, crosses)."""
+constant deceleration's (v_c τ / 2, crosses).  The log gets the fits per size as a Markdown
+table: τ and the rms residual of u/u_c of each law, their ratio, τ fitted to each energy alone
+and the mean stop time per energy."""
 
 from logs import logged
 
@@ -24,6 +26,9 @@ with logged(snakemake):
 
     from engine.scenes.gravity_sweep import track_series
     from engine.theory import drag
+
+    #: the fits per size the log prints (engine.scenes.gravity_sweep.drag_fits)
+    DRAG_KEYS = ("tau", "rms_constant", "kappa", "d1", "rms_kd")
 
     P.setup()
     import matplotlib.pyplot as plt
@@ -97,6 +102,22 @@ with logged(snakemake):
             ax.legend(fontsize=7)
         if np.any(np.asarray(ds["drag_depth"]) > 0):
             d.set_yscale("log")
+        rows = [
+            "| R / r | τ (constant) | rms constant | k/M (K–D) | d1 (K–D) | rms K–D | rms ratio |"
+            " τ per energy | stop time per energy |",
+            "|---" * 9 + "|",
+        ]
+        for R in radii:
+            g = {k: float(ds[f"drag_{k}"].sel(radius_ratio=R)) for k in DRAG_KEYS}
+            per = [ds[f"drag_{k}"].sel(radius_ratio=R).values for k in ("tau_energy", "stop_time")]
+            rows.append(
+                f"| {R:g} | {g['tau']:.3g} | {g['rms_constant']:.3f} | {g['kappa']:.3g} | "
+                f"{g['d1']:.3g} | {g['rms_kd']:.3f} | {g['rms_constant'] / g['rms_kd']:.2f} | "
+                + " | ".join(", ".join(f"{v:.3g}" for v in a) for a in per)
+                + " |"
+            )
+        print(f"energies: {', '.join(f'{e:g}' for e in E)}")
+        print("\n".join(rows))
     fig.suptitle("Fig. 7, drag: the projectile's deceleration against two drag laws", fontsize=9)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
     P.save(fig, snakemake.output)
