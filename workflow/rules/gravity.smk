@@ -21,6 +21,7 @@ nothing.
 """
 
 from engine import packing as _packings
+from engine.packing.settle import bed_code as _bed_code
 
 GRAVITY_STUDIES = {s: config[s] for s in ("gravity_crater", "gravity_study") if config.get(s)}
 GRAVITY_BED_ROOT = "results/packings"
@@ -67,6 +68,10 @@ if GRAVITY_PLANS:
         params:
             # the name is read back as its request when the job is planned
             request=lambda wildcards, output: _packings.parse_request_path(output[0]).name,
+            # the code that makes a bed (engine.packing.settle.bed_code): where it changed,
+            # Snakemake's params trigger makes the bed again (the cache refuses a bed that
+            # other code made)
+            code=lambda wildcards: _bed_code(),
         resources:
             runtime=lambda wildcards, attempt: attempt * 20,
             mem_mb=1000,
