@@ -1,11 +1,11 @@
 """Engine benchmark: pair collisions per CPU second, compile time apart, memory per disk.
 
     python benchmarks/bench_engine.py [--quick] [--repeats 3] [--sizes 1e3,1e4,1e5,1e6] [--big]
-                                      [--cell-factor A] [--queue auto|heap|bpq]
+                                      [--cell-factor A] [--queue auto|heap|bpq] [--gas-only]
 
 Systems: N = 10^3 … 10^6 (``--sizes``; ``--big`` adds 10^7 when memory allows) at φ = 0.01 and
 0.3 in a periodic unit box, and the paper's gas (N = 1000, r = 0.001) with walls and
-periodic.  Each system starts from a jittered square lattice with unit speeds in random
+periodic (``--gas-only``: these two alone).  Each system starts from a jittered square lattice with unit speeds in random
 directions and is first run for 2 collisions per disk (at most 10^6 pair collisions: 0.2
 per disk at 10^7), not timed; then each timed run goes on for max(10^6, min(5 N, 2·10^6))
 pair collisions (a tenth in --quick).  A shared machine's load distorts wall time, so the
@@ -88,6 +88,7 @@ def main(argv=None):
     ap.add_argument("--sizes", default="1e3,1e4,1e5,1e6")
     ap.add_argument("--big", action="store_true", help="add N = 10^7 (needs about 3 GB)")
     ap.add_argument("--queue", choices=("auto", "heap", "bpq"), default="auto")
+    ap.add_argument("--gas-only", action="store_true", help="only the paper's gas")
     args = ap.parse_args(argv)
     if args.repeats < 3:
         ap.error("--repeats must be at least 3 (the figures are medians)")
@@ -111,7 +112,7 @@ def main(argv=None):
     systems = [
         (f"periodic phi={phi}", n, lambda n=n, phi=phi: lattice(n, phi))
         for phi in (0.01, 0.3)
-        for n in sizes
+        for n in ([] if args.gas_only else sizes)
     ]
     systems.append(("seed gas, walls", 1000, lambda: lattice(1000, 0, boundary="walls", r=0.001)))
     systems.append(("seed gas, periodic", 1000, lambda: lattice(1000, 0, r=0.001)))

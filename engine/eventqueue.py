@@ -69,44 +69,54 @@ Q_BASE, Q_INVW = range(2)
 
 @njit(cache=True, inline="always")
 def _sift_up(hk, hd, hpos, p):
-    k = hk[p]
-    d = hd[p]
-    while p > 0:
-        q = (p - 1) >> 2
+    # slots and disks as unsigned integers: numba wraps a signed index that could be
+    # negative (a test and a select at every access, most of a level's instructions), and
+    # neither is ever negative here
+    s = np.uint64(p)
+    k = hk[s]
+    d = hd[s]
+    while s > 0:
+        q = (s - np.uint64(1)) >> np.uint64(2)
         if hk[q] <= k:
             break
-        hk[p] = hk[q]
-        hd[p] = hd[q]
-        hpos[hd[p]] = p
-        p = q
-    hk[p] = k
-    hd[p] = d
-    hpos[d] = p
+        hk[s] = hk[q]
+        e = hd[q]
+        hd[s] = e
+        hpos[np.uint32(e)] = s
+        s = q
+    hk[s] = k
+    hd[s] = d
+    hpos[np.uint32(d)] = s
 
 
 @njit(cache=True, inline="always")
 def _sift_down(hk, hd, hpos, p, n):
-    """Sift slot p down a heap of n entries (hk[n:n + 4] must be +inf)."""
-    k = hk[p]
-    d = hd[p]
+    """Sift slot p down a heap of n entries (hk[n:n + 4] must be +inf); unsigned slots and
+    disks, as in :func:`_sift_up`."""
+    s = np.uint64(p)
+    m = np.uint64(n)
+    one = np.uint64(1)
+    k = hk[s]
+    d = hd[s]
     while True:
-        c = 4 * p + 1
-        if c >= n:
+        c = (s << np.uint64(2)) + one
+        if c >= m:
             break
         # the +inf pad past the last entry lets the smallest child be picked without a
         # branch (a mispredicted branch per level was half the cost of an update)
-        a = c + np.int64(hk[c + 1] < hk[c])
-        b = c + 2 + np.int64(hk[c + 3] < hk[c + 2])
+        a = c + np.uint64(hk[c + one] < hk[c])
+        b = c + np.uint64(2) + np.uint64(hk[c + np.uint64(3)] < hk[c + np.uint64(2)])
         c = a if hk[a] <= hk[b] else b
         if hk[c] >= k:
             break
-        hk[p] = hk[c]
-        hd[p] = hd[c]
-        hpos[hd[p]] = p
-        p = c
-    hk[p] = k
-    hd[p] = d
-    hpos[d] = p
+        hk[s] = hk[c]
+        e = hd[c]
+        hd[s] = e
+        hpos[np.uint32(e)] = s
+        s = c
+    hk[s] = k
+    hd[s] = d
+    hpos[np.uint32(d)] = s
 
 
 @njit(cache=True)
@@ -125,7 +135,7 @@ def heap_build(keys, hk, hd, hpos):
 @njit(cache=True, inline="always")
 def heap_update(hk, hd, hpos, i, key):
     """Set disk i's key and restore heap order."""
-    p = hpos[i]
+    p = np.uint32(hpos[np.uint64(i)])  # unsigned, as in _sift_up
     old = hk[p]
     hk[p] = key
     if key < old:
