@@ -4,18 +4,19 @@
                                       [--cell-factor A] [--queue auto|heap|bpq] [--gas-only]
 
 Systems: N = 10^3 … 10^6 (``--sizes``; ``--big`` adds 10^7 when memory allows) at φ = 0.01 and
-0.3 in a periodic unit box, and the paper's gas (N = 1000, r = 0.001) with walls and
-periodic (``--gas-only``: these two alone).  Each system starts from a jittered square lattice with unit speeds in random
-directions and is first run for 2 collisions per disk (at most 10^6 pair collisions: 0.2
-per disk at 10^7), not timed; then each timed run goes on for max(10^6, min(5 N, 2·10^6))
-pair collisions (a tenth in --quick).  A shared machine's load distorts wall time, so the
-figures are collisions per CPU second (``time.process_time``), wall-clock beside them, with
-the 1-minute load average (``os.getloadavg``) at the end of each run: all medians over
-``--repeats`` (at least 3) runs.  Columns: the cost per collision relative to N = 10^4 at the
-same φ, events per collision (collisions + wall hits + cell crossings + stale events), and
-the memory the run allocates per disk (tracemalloc peak over the run / N), and the event
-queue (``--queue``: by N as the engine chooses, or the 4-ary heap or the bounded priority
-queue at every N, for the A/B that places engine.eventqueue.BPQ_MIN_N).
+0.3 in a periodic unit box, and the paper's gas (N = 1000, r = 0.001) with walls and periodic
+(``--gas-only``: these two alone).  Each system starts from a jittered square lattice with
+unit speeds in random directions and is first run for 2 collisions per disk (at most 10^6
+pair collisions: 0.2 per disk at 10^7), not timed; then each timed run goes on for
+max(10^6, min(5 N, 2·10^6)) pair collisions (a tenth in --quick).  A shared machine's load
+distorts wall time, so the figures are collisions per CPU second (``time.process_time``),
+wall-clock beside them, with the 1-minute load average (``os.getloadavg``) at the end of each
+run: all medians over ``--repeats`` (at least 3) runs.  Columns: the cost per collision
+relative to N = 10^4 at the same φ, events per collision (collisions + wall hits + cell
+crossings + stale events), and the memory the run allocates per disk (tracemalloc peak over
+the run / N), and the event queue (``--queue``: by N as the engine chooses, or the 4-ary heap
+or the bounded priority queue at every N, for the A/B that places
+engine.eventqueue.BPQ_MIN_N).
 """
 
 from __future__ import annotations

@@ -145,14 +145,15 @@ def _scan_block(i, cx0, cx1, cy0, cy1, t, best, bj, par, ipar, head, LNK, D, K, 
             if not periodic_x:
                 continue
             kx = gx // nx
+        sx = kx * par[P_W]
         for gy in range(cy0, cy1 + 1):
             ky = 0
             if gy < 0 or gy >= ny:
                 if not periodic:
                     continue
                 ky = gy // ny
-            j = head[(gx - kx * nx) + nx * (gy - ky * ny)]
-            sx = kx * par[P_W]
+            # an unsigned index: the cell is never negative, and numba wraps signed ones
+            j = head[np.uint64((gx - kx * nx) + nx * (gy - ky * ny))]
             sy = ky * par[P_H]
             while j >= 0:
                 if j != i:
@@ -215,14 +216,13 @@ def _predict(i, t, full, cdir, par, ipar, head, large, D, EV, K, LNK, RS):
         else:
             best = EV[i, PT]
             bj = K[i, PJ]
-            if cdir == 0:
-                x0, x1, y0, y1 = cx - 1, cx - 1, cy - 1, cy + 1
-            elif cdir == 1:
-                x0, x1, y0, y1 = cx + 1, cx + 1, cy - 1, cy + 1
-            elif cdir == 2:
-                x0, x1, y0, y1 = cx - 1, cx + 1, cy - 1, cy - 1
-            else:
-                x0, x1, y0, y1 = cx - 1, cx + 1, cy + 1, cy + 1
+            # the column (cdir 0, 1) or row (2, 3) ahead, by selects (as in the crossing)
+            step = 2 * (cdir & 1) - 1
+            horizontal = cdir < 2
+            x0 = cx + step if horizontal else cx - 1
+            x1 = cx + step if horizontal else cx + 1
+            y0 = cy - 1 if horizontal else cy + step
+            y1 = cy + 1 if horizontal else cy + step
         best, bj = _scan_block(i, x0, x1, y0, y1, t, best, bj, par, ipar, head, LNK, D, K, RS)
         if large.shape[0] > 0:
             best, bj = _scan_large(np.int64(i), t, best, np.int64(bj), large, par, ipar, D, K, RS)
@@ -231,23 +231,20 @@ def _predict(i, t, full, cdir, par, ipar, head, large, D, EV, K, LNK, RS):
             ty, sy = cross_time_1d(D[i, Y], D[i, VY], cy, par[P_WY])
         else:
             ty, sy = cross_time_gravity(D[i, Y], D[i, VY], par[P_G], cy, par[P_WY])
+        # the outer cells have no boundary to cross: the wall comes first (& and |, not the
+        # short-circuit and/or: the sign of the speed would be a branch)
         if ipar[Q_BOUNDARY] == WALLS:
-            # the outer cells have no boundary to cross: the wall comes first
-            if (sx > 0 and cx == nx - 1) or (sx < 0 and cx == 0):
+            if ((sx > 0) & (cx == nx - 1)) | ((sx < 0) & (cx == 0)):
                 tx = INF
-            if (sy > 0 and cy == ny - 1) or (sy < 0 and cy == 0):
-                ty = INF
-        elif ipar[Q_BOUNDARY] == PERIODIC_X:
-            if (sy > 0 and cy == ny - 1) or (sy < 0 and cy == 0):
+        if ipar[Q_BOUNDARY] == WALLS or ipar[Q_BOUNDARY] == PERIODIC_X:
+            if ((sy > 0) & (cy == ny - 1)) | ((sy < 0) & (cy == 0)):
                 ty = INF
         if RS is not None and RS[i, REST]:
             EV[i, CT] = INF
-        elif tx <= ty:
-            EV[i, CT] = t + tx
-            K[i, CD] = 0 if sx < 0 else 1
         else:
-            EV[i, CT] = t + ty
-            K[i, CD] = 2 if sy < 0 else 3
+            along_x = tx <= ty
+            EV[i, CT] = t + (tx if along_x else ty)
+            K[i, CD] = (0 if sx < 0 else 1) if along_x else (2 if sy < 0 else 3)
     else:  # no grid: ``large`` holds every disk
         best, bj = _scan_large(np.int64(i), t, INF, np.int64(-1), large, par, ipar, D, K, RS)
         EV[i, CT] = INF

@@ -315,26 +315,19 @@ def _cross_event(i, par, ipar, head, D, K, LNK):
     large_i = K[i, LARGE] != 0
     if not large_i:
         list_remove(head, LNK, c, i)
-    if cdir == 0:
-        cx -= 1
-        if cx < 0:
-            cx = nx - 1
-            D[i, X] += par[P_W]
-    elif cdir == 1:
-        cx += 1
-        if cx >= nx:
-            cx = 0
-            D[i, X] -= par[P_W]
-    elif cdir == 2:
-        cy -= 1
-        if cy < 0:
-            cy = ny - 1
-            D[i, Y] += par[P_H]
-    else:
-        cy += 1
-        if cy >= ny:
-            cy = 0
-            D[i, Y] -= par[P_H]
+    # the step by arithmetic and selects, not a four-way branch (the direction is random)
+    step = 2 * (cdir & 1) - 1
+    horizontal = cdir < 2
+    cx += step if horizontal else 0
+    cy += 0 if horizontal else step
+    # boxes over (-1, 0, +1) past a periodic box's edge; x - (-1)·W is x + W to the bit
+    bx = np.int64(cx >= nx) - np.int64(cx < 0)
+    by = np.int64(cy >= ny) - np.int64(cy < 0)
+    if bx != 0 or by != 0:
+        cx -= bx * nx
+        cy -= by * ny
+        D[i, X] -= bx * par[P_W]
+        D[i, Y] -= by * par[P_H]
     c = cx + nx * cy
     K[i, CELL] = c
     K[i, CX] = cx

@@ -73,15 +73,14 @@ def cross_time_1d(x, v, cell, width):
     """Delay until the centre at x leaves cell ``cell`` of the given width, and the direction.
 
     Returns (delay, dir) with dir −1 or +1.  Clamped at 0: a centre that round-off placed
-    just outside its nominal cell crosses now.
+    just outside its nominal cell crosses now.  One formula for either direction, the edge
+    chosen by a select: the sign of v is a coin toss for the branch predictor.
     """
-    if v > 0.0:
-        t = ((cell + 1) * width - x) / v
-        return (t if t > 0.0 else 0.0), 1
-    if v < 0.0:
-        t = (cell * width - x) / v
-        return (t if t > 0.0 else 0.0), -1
-    return INF, 0
+    if v == 0.0:
+        return INF, 0
+    up = v > 0.0
+    t = ((cell + 1 if up else cell) * width - x) / v
+    return (t if t > 0.0 else 0.0), (1 if up else -1)
 
 
 # ============================================================================= gravity
