@@ -103,13 +103,21 @@ def _sift_down(hk, hd, hpos, p, n):
         if c >= m:
             break
         # the +inf pad past the last entry lets the smallest child be picked without a
-        # branch (a mispredicted branch per level was half the cost of an update)
-        a = c + np.uint64(hk[c + one] < hk[c])
-        b = c + np.uint64(2) + np.uint64(hk[c + np.uint64(3)] < hk[c + np.uint64(2)])
-        c = a if hk[a] <= hk[b] else b
-        if hk[c] >= k:
+        # branch (a mispredicted branch per level was half the cost of an update); the
+        # least key is kept with its slot, not read again through the slot just chosen
+        k0 = hk[c]
+        k1 = hk[c + one]
+        k2 = hk[c + np.uint64(2)]
+        k3 = hk[c + np.uint64(3)]
+        a = c + np.uint64(k1 < k0)
+        ka = k1 if k1 < k0 else k0
+        b = c + np.uint64(2) + np.uint64(k3 < k2)
+        kb = k3 if k3 < k2 else k2
+        c = a if ka <= kb else b
+        kc = ka if ka <= kb else kb
+        if kc >= k:
             break
-        hk[s] = hk[c]
+        hk[s] = kc
         e = hd[c]
         hd[s] = e
         hpos[np.uint32(e)] = s
