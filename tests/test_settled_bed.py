@@ -268,3 +268,33 @@ def test_the_code_hash_follows_statements_not_comments(tmp_path, monkeypatch):
     # resting.py: a kernel of the pour, imported by the loop that simulate imports
     edit("resting.py", "import numpy as np", "import numpy as np\nX = 1")
     assert code("packing/settle.py") != base
+
+
+def test_a_batch_refuses_a_bed_of_other_code_before_its_first_member(bed, tmp_path, monkeypatch):
+    """``hardisks batch gravity_crater``: member 1's cached bed, made by other code, is
+    refused before member 0 runs (its bed is missing: it would be made first, at length)."""
+    from engine.scenes import batch, registry
+    from engine.scenes.gravity_crater import bed_request
+
+    _, path = bed
+    point = dict(n=N_BED, width=60, bed_cache=str(tmp_path))
+    n, seed, opts = bed_request(registry.resolve("gravity_crater", dict(point, member=1)))
+    stale = S.settle_spec(n, seed, **opts).path(tmp_path)
+    _copy_with(path, stale, **{S.BED_CODE: "0123456789ab"})
+    ran = []
+
+    def member(p):  # stands in for the scene's run: records the member, stops the batch
+        ran.append(p["member"])
+        raise RuntimeError("a member ran")
+
+    scene = dataclasses.replace(registry.SCENES["gravity_crater"], func=member)
+    monkeypatch.setitem(registry.SCENES, "gravity_crater", scene)
+    with pytest.raises(InputError, match="0123456789ab"):
+        batch.run_members("gravity_crater", [0, 1], **point)
+    assert ran == []
+    # the control: without the check, member 0 runs first
+    unchecked = dataclasses.replace(scene, check_inputs=None)
+    monkeypatch.setitem(registry.SCENES, "gravity_crater", unchecked)
+    with pytest.raises(RuntimeError, match="a member ran"):
+        batch.run_members("gravity_crater", [0, 1], **point)
+    assert ran == [0]

@@ -22,6 +22,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..packing import get_settled_bed, settle
+from ..packing.cache import read_attrs
 from ..simulate import run
 from ..state import make_state
 from ..theory import gravity_crater as GC
@@ -105,6 +106,15 @@ def track_times(st, p, r, v0, R, H0):
     T = t_s + p["track_window"] * math.sqrt(r / g)
     S = int(p["track_samples"])
     return st.time + T * np.arange(1, S + 1) / S
+
+
+def check_bed(p) -> None:
+    """Refuse the cached bed of point ``p`` if this code did not make it
+    (:func:`engine.packing.settle.check_bed_code`, attributes only); a missing bed is made."""
+    n, seed, opts = bed_request(p)
+    path = settle.settle_spec(n, seed, **opts).path(p["bed_cache"])
+    if path.exists():
+        settle.check_bed_code(path, read_attrs(path))
 
 
 def _gravity_crater(p):

@@ -10,7 +10,7 @@ from ..io import to_netcdf
 from .crater import _crater
 from .energy_decay import _energy_decay
 from .gas import _gas, _mixture
-from .gravity_crater import _gravity_crater
+from .gravity_crater import _gravity_crater, check_bed
 from .gravity_sweep import add_fits
 from .params import (
     B_DEFAULT,
@@ -30,13 +30,16 @@ from .scattering import _scattering
 @dataclasses.dataclass(frozen=True)
 class Scene:
     """A scene: its name, the function that runs one point, its parameters, a one-line
-    summary, and what a merge of its files ends with (``on_merge(ds) -> ds``, or None)."""
+    summary, what a merge of its files ends with (``on_merge(ds) -> ds``, or None), and the
+    check of the cached files a point will read (``check_inputs(p)``, raising
+    :class:`InputError`; or None), which a batch runs for every member before the first."""
 
     name: str
     func: object
     params: tuple
     summary: str
     on_merge: object = None
+    check_inputs: object = None
 
     def param(self, key) -> Param:
         for q in self.params:
@@ -282,6 +285,7 @@ SCENES = {
         "beyond the paper, figure 7: crater of a projectile falling into a bed settled "
         "under gravity",
         on_merge=add_fits,
+        check_inputs=check_bed,
     ),
 }
 
