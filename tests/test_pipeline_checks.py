@@ -237,10 +237,12 @@ def _norm(name):
 
 
 def _third_party_imports():
-    """{top-level module: first file importing it} over engine/ and workflow/scripts/."""
-    local = {"engine"} | {p.stem for p in SCRIPTS.glob("*.py")}
+    """{top-level module: first file importing it} over engine/, workflow/scripts/ and the
+    documentation's hooks (docs/_hooks/): every import outside the tests."""
+    hooks = sorted((ROOT / "docs" / "_hooks").glob("*.py"))
+    local = {"engine"} | {p.stem for p in [*SCRIPTS.glob("*.py"), *hooks]}
     found = {}
-    for path in sorted([*(ROOT / "engine").rglob("*.py"), *SCRIPTS.glob("*.py")]):
+    for path in sorted([*(ROOT / "engine").rglob("*.py"), *SCRIPTS.glob("*.py"), *hooks]):
         for node in ast.walk(ast.parse(path.read_text(), str(path))):
             if isinstance(node, ast.Import):
                 names = [a.name for a in node.names]

@@ -18,4 +18,6 @@ dependencies:
   - scipy >=1.11
   - tqdm >=4.66
   - pygments          # for snakemake --report
+  - mkdocs >=1.6,<2   # the documentation's hooks (docs/_hooks/)
+  - griffe >=1.0
   - pip
