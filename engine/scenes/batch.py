@@ -45,8 +45,9 @@ def run_members(name, members, **overrides):
         raise InputError("give the members as members, not as the parameter member")
     params = [resolve(name, dict(overrides, member=m)) for m in members]  # all checked first
     check = SCENES[name].check_inputs
-    for p in params if check is not None else ():
-        check(p)  # a cached input that would be refused, before the first member's work
+    if check is not None:  # a cached input that would be refused, before any member's work
+        for p in params:
+            check(p)
     dss = [SCENES[name].func(p) for p in params]
     ds = merge_sweep(dss, ["member"])
     ds.attrs[MEMBER_ATTRS] = ",".join(v for v in ds.data_vars if v not in dss[0].data_vars)

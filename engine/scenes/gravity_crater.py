@@ -112,7 +112,7 @@ def check_bed(p) -> None:
     """Refuse the cached bed of point ``p`` if this code did not make it
     (:func:`engine.packing.settle.check_bed_code`, attributes only); a missing bed is made."""
     n, seed, opts = bed_request(p)
-    path = settle.settle_spec(n, seed, **opts).path(p["bed_cache"])
+    path = settle.settled_bed_path(p["bed_cache"], n, seed, **opts)
     if path.exists():
         settle.check_bed_code(path, read_attrs(path))
 
