@@ -122,4 +122,7 @@ gravity_study:
   energies: [100, 316.2278, 1000, 3162.278, 10000]
   radius_ratios: [2, 4, 8]
   independent_beds: true
+  # an 8 r projectile (M = 64 m) gains about 230 m g r falling from its start (1 r above the
+  # highest disk under it) to the mean surface: E = 100 m g r is below that, not a point
+  leave_out: [{energy: 100, radius_ratio: 8}]
   params: {n: 4000, width: 300}

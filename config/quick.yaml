@@ -52,4 +52,5 @@ gravity_study:
   members: 2
   energies: [100, 1000]
   radius_ratios: [2, 4]
+  leave_out: []
   params: {n: 200, width: 40, track_samples: 60}

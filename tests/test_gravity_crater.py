@@ -369,6 +369,47 @@ def test_fit_series_stops_at_saturation_and_counts_unresolved():
     assert fitted.tolist() == [False, True, True, True, False, False]
 
 
+def test_a_point_left_out_of_the_grid_is_named_and_not_fitted():
+    """A merge along energy and radius_ratio with one point not run (config leave_out: NaN in
+    every variable): the fits of the other size are unchanged, the size with the point fits
+    the energies it has (exactly, on exact power laws), the point counts no unresolved member,
+    and the merged file names it."""
+    import xarray as xr
+
+    from engine.scenes.gravity_crater import FIT_MEASURES
+    from engine.scenes.gravity_sweep import add_fits
+
+    E = np.array([100.0, 300.0, 1000.0, 3000.0])
+    radii = np.array([2.0, 8.0])
+    spread = 1 + np.linspace(-1, 1, 5) * 0.02  # the same relative spread at every E
+    dims = ("radius_ratio", "energy", "member")
+    data = {}
+    for k, m in enumerate(FIT_MEASURES):
+        b = 0.3 + 0.1 * k
+        a = (radii[:, None, None] * E[None, :, None] ** b) * spread[None, None, :]
+        data[m] = (dims, a)
+    data["events"] = (dims, np.full((2, 4, 5), 1000.0))
+    track = ("radius_ratio", "energy", "member")
+    data["track_complete"] = (track, np.zeros((2, 4, 5)))
+    data["track_time"] = (track + ("track",), np.zeros((2, 4, 5, 3)))
+    ds = xr.Dataset(data, coords={"radius_ratio": radii, "energy": E})
+    ds.attrs["merge_dims"] = "energy,radius_ratio,member"
+    full = add_fits(ds.copy(deep=True))
+    for v in [*FIT_MEASURES, "events", "track_complete", "track_time"]:
+        ds[v].loc[{"radius_ratio": 8.0, "energy": 100.0}] = np.nan
+    part = add_fits(ds)
+    assert part.attrs["points_left_out"] == "energy=100, radius_ratio=8"
+    assert "points_left_out" not in full.attrs
+    for k, m in enumerate(FIT_MEASURES):
+        assert part[f"{m}_unresolved"].values.tolist() == [[0] * 4, [0] * 4]
+        assert part[f"{m}_fit_points"].values.tolist() == [4, 3]
+        assert float(part[f"{m}_exponent"].sel(radius_ratio=8)) == pytest.approx(0.3 + 0.1 * k)
+        for key in ("exponent", "chi2", "p"):
+            got = part[f"{m}_{key}"].sel(radius_ratio=2)
+            assert float(got) == float(full[f"{m}_{key}"].sel(radius_ratio=2))
+    assert np.isnan(part["drag_tau"].values).all()  # no track reaches a stop here
+
+
 # ----------------------------------------------------------------------------- drag laws
 
 

@@ -67,8 +67,10 @@ def project(tmp_path_factory):
         # phi = n π r² = 1.26 > 1
         ({"gas": {"params": {"n": 1000, "radius": 0.02}}}, "gas.params"),
         ({"gas": {"seed": 2**63}}, "gas.seed"),
+        # the quick study's sizes are 2 and 4 r: no point (100, 8) to leave out
+        ({"gravity_study": {"leave_out": [{"energy": 100, "radius_ratio": 8}]}}, "gravity_study"),
     ],
-    ids=["projectile_does_not_fit", "gas_phi_above_1", "seed_2_63"],
+    ids=["projectile_does_not_fit", "gas_phi_above_1", "seed_2_63", "leave_out_no_point"],
 )
 def test_bad_value_stops_before_any_job(project, tmp_path, bad, key):
     f = tmp_path / "bad.yaml"

@@ -122,6 +122,13 @@ def test_gravity_plan(tmp_path):
     assert not set(pts[(100.0, 2.0)]["beds"]) & set(pts[(1000.0, 2.0)]["beds"])
     with pytest.raises(InputError):
         sweeps.gravity_plan(dict(cfg, params={"n": 200, "width": 4}), str(tmp_path))
+    # a point left out is not planned, and its beds only if another point needs them
+    out = dict(cfg, independent_beds=True, radius_ratios=[2, 8])
+    part = sweeps.gravity_plan(dict(out, leave_out=[{"energy": 100, "radius_ratio": 8}]), "b")
+    assert sorted(part["points"]) == [(100.0, 2.0), (1000.0, 2.0), (1000.0, 8.0)]
+    assert part["beds"] == sweeps.gravity_plan(out, "b")["beds"]
+    with pytest.raises(InputError, match=r"leave_out: \(100, 4\) is not a point"):
+        sweeps.gravity_plan(dict(out, leave_out=[{"energy": 100, "radius_ratio": 4}]), "b")
 
 
 def test_job_arguments():

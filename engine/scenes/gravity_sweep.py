@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 
 import numpy as np
 
@@ -45,7 +46,8 @@ def member_stats(a):
     """(mean, standard error, count) over the last axis, NaN members left out."""
     a = np.asarray(a, dtype=np.float64)
     cnt = np.sum(np.isfinite(a), axis=-1)
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # a point with no member: NaN, said so
         mean = np.nanmean(a, axis=-1) if a.size else np.zeros(a.shape[:-1])
         sd = np.nanstd(a, axis=-1, ddof=1)
     return mean, sd / np.sqrt(cnt), cnt
@@ -101,12 +103,25 @@ def add_fits(ds):
     ``energy`` and ``member`` (and ``radius_ratio``), per measure the variables
     ``<measure>_<suffix>`` of :data:`FIT_KEYS` for the fit before saturation, ``<measure>_chi2_all``
     and ``_p_all`` for the fit of every point, ``<measure>_unresolved`` (energy[,
-    radius_ratio]); the ``fit_method`` attribute.  Any other merge: unchanged.  Returns ``ds``."""
+    radius_ratio]: members that ran but did not resolve it); the ``fit_method`` attribute, and
+    ``points_left_out`` naming the grid's points that no member ran (none: no attribute).  Any
+    other merge: unchanged.  Returns ``ds``."""
     dims = set(str(ds.attrs.get("merge_dims", "")).split(","))
     if not ({"energy", "member"} <= dims <= {"energy", "member", "radius_ratio"}):
         return ds
     E = np.asarray(ds["energy"].values, dtype=np.float64)
     series = ["radius_ratio"] if "radius_ratio" in dims else []
+    # a point the grid left out (config leave_out) has NaN everywhere: its members did not run
+    ran = np.isfinite(ds["events"].transpose(*series, "energy", "member").values)
+    ran = ran.reshape((-1, E.size, ran.shape[-1]))
+    absent = ran.shape[-1] - np.sum(ran, axis=-1)
+    radii = ds["radius_ratio"].values if series else [None]
+    left = [
+        f"energy={E[j]:g}" + (f", radius_ratio={radii[i]:g}" if series else "")
+        for i in range(ran.shape[0]) for j in range(E.size) if not ran[i, j].any()
+    ]  # fmt: skip
+    if left:
+        ds.attrs["points_left_out"] = "; ".join(left)
     for m in FIT_MEASURES:
         a = ds[m].transpose(*series, "energy", "member").values
         a = a.reshape((-1,) + a.shape[-2:])
@@ -121,7 +136,7 @@ def add_fits(ds):
                 np.asarray(v if series else v[0]),
                 {"long_name": f"{key} of the fit of every point"},
             )
-        un = np.array([f["unresolved"] for f in fits])
+        un = np.array([f["unresolved"] for f in fits]) - absent
         ds[f"{m}_unresolved"] = (
             series + ["energy"],
             un if series else un[0],
@@ -192,7 +207,7 @@ def track_series(ds, R, E):
     out, meta = [], []
     for k in range(pt.sizes["member"]):
         m = pt.isel(member=k)
-        if not int(m["track_complete"]) == 1:
+        if not float(m["track_complete"]) == 1.0:  # NaN: a point the merge's grid left out
             continue
         t_hit = float(m["first_hit_time"])
         t_low = t_hit + float(m["stop_time"]) / float(m["impact_speed"])

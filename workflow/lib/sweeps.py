@@ -113,9 +113,9 @@ def impact_parameters(c) -> list[float]:
 
 def gravity_plan(cfg, bed_root="results/packings") -> dict:
     """What a gravity config section (``gravity_crater``, ``gravity_study``: members, seed,
-    energies, params, optional radius_ratios and independent_beds) asks for, every point
-    checked by the scene's own rules (engine.scenes.resolve) and its beds by
-    engine.packing.settle.settle_spec.
+    energies, params, optional radius_ratios, independent_beds and leave_out) asks for, every
+    point checked by the scene's own rules (engine.scenes.resolve) and its beds by
+    engine.packing.settle.settle_spec; the points of ``leave_out`` are not in the plan.
 
     Point (E_j, R) has the scene seed ``seed + j`` when ``independent_beds`` (member k at
     energy j falls into its own bed, member_seed(seed + j, k); the projectile sizes at one
@@ -127,10 +127,17 @@ def gravity_plan(cfg, bed_root="results/packings") -> dict:
     default_R = scenes.resolve("gravity_crater", dict(cfg["params"]))["radius_ratio"]
     radii = sorted(float(x) for x in cfg.get("radius_ratios", [default_R]))
     members = int(cfg["members"])
+    left_out = {(float(p["energy"]), float(p["radius_ratio"])) for p in cfg.get("leave_out", [])}
+    stray = sorted(left_out - {(e, R) for e in energies for R in radii})
+    if stray:
+        raise InputError(
+            f"leave_out: ({stray[0][0]:g}, {stray[0][1]:g}) is not a point (energy, "
+            "radius_ratio) of the grid energies x radius_ratios"
+        )
     points = {}
     for j, e in enumerate(energies):
         seed = int(cfg["seed"]) + (j if cfg.get("independent_beds", False) else 0)
-        for R in radii:
+        for R in (R for R in radii if (e, R) not in left_out):
             base = dict(cfg["params"], seed=seed, energy=e, radius_ratio=R, bed_cache=bed_root)
             beds = [
                 str(gravity_crater.bed_file(scenes.resolve("gravity_crater", dict(base, member=m))))

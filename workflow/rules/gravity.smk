@@ -21,6 +21,7 @@ nothing.
 """
 
 from engine import packing as _packings
+from engine.errors import InputError
 from engine.packing.settle import bed_code as _bed_code
 
 GRAVITY_STUDIES = {s: config[s] for s in ("gravity_crater", "gravity_study") if config.get(s)}

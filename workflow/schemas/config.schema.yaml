@@ -130,6 +130,18 @@ $defs:
         description: >
           member k at energy j on its own bed (scene seed + j); false: member k of every
           point on bed k
+      leave_out:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [energy, radius_ratio]
+          properties:
+            energy: {$ref: "#/$defs/positive"}
+            radius_ratio: {$ref: "#/$defs/positive"}
+        description: >
+          points (E, R) of the grid energies x radius_ratios that are not run, e.g. an energy
+          below what the projectile gains falling onto the bed (the merge leaves them NaN)
       params: {$ref: "#/$defs/gravity_crater_params"}
 
   gravity_crater_params:
