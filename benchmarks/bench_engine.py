@@ -2,21 +2,23 @@
 
     python benchmarks/bench_engine.py [--quick] [--repeats 3] [--sizes 1e3,1e4,1e5,1e6] [--big]
                                       [--cell-factor A] [--queue auto|heap|bpq] [--gas-only]
+                                      [--phis 0.01,0.3] [--no-gas]
 
-Systems: N = 10^3 … 10^6 (``--sizes``; ``--big`` adds 10^7 when memory allows) at φ = 0.01 and
-0.3 in a periodic unit box, and the paper's gas (N = 1000, r = 0.001) with walls and periodic
-(``--gas-only``: these two alone).  Each system starts from a jittered square lattice with
-unit speeds in random directions and is first run for 2 collisions per disk (at most 10^6
-pair collisions: 0.2 per disk at 10^7), not timed; then each timed run goes on for
-max(10^6, min(5 N, 2·10^6)) pair collisions (a tenth in --quick).  A shared machine's load
-distorts wall time, so the figures are collisions per CPU second (``time.process_time``),
-wall-clock beside them, with the 1-minute load average (``os.getloadavg``) at the end of each
-run: all medians over ``--repeats`` (at least 3) runs.  Columns: the cost per collision
-relative to N = 10^4 at the same φ, events per collision (collisions + wall hits + cell
-crossings + stale events), and the memory the run allocates per disk (tracemalloc peak over
-the run / N), and the event queue (``--queue``: by N as the engine chooses, or the 4-ary heap
-or the bounded priority queue at every N, for the A/B that places
-engine.eventqueue.BPQ_MIN_N).
+Systems: N = 10^3 … 10^6 (``--sizes``; ``--big`` adds 10^7 when memory allows) at φ = 0.01
+and 0.3 in a periodic unit box (``--phis`` for other packing fractions), and the paper's gas
+(N = 1000, r = 0.001) with walls and periodic (``--gas-only``: these two alone;
+``--no-gas``: without them, so that one size and fraction fits in a short window). Each
+system starts from a jittered square lattice with unit speeds in random directions and is
+first run for 2 collisions per disk (at most 10^6 pair collisions: 0.2 per disk at 10^7),
+not timed; then each timed run goes on for max(10^6, min(5 N, 2·10^6)) pair collisions (a
+tenth in --quick). A shared machine's load distorts wall time, so the figures are collisions
+per CPU second (``time.process_time``), wall-clock beside them, with the 1-minute load
+average (``os.getloadavg``) at the end of each run: all medians over ``--repeats`` (at least
+3) runs. Columns: the cost per collision relative to N = 10^4 at the same φ, events per
+collision (collisions + wall hits + cell crossings + stale events), and the memory the run
+allocates per disk (tracemalloc peak over the run / N), and the event queue (``--queue``: by
+N as the engine chooses, or the 4-ary heap or the bounded priority queue at every N, for the
+A/B that places engine.eventqueue.BPQ_MIN_N).
 """
 
 from __future__ import annotations
@@ -90,9 +92,19 @@ def main(argv=None):
     ap.add_argument("--big", action="store_true", help="add N = 10^7 (needs about 3 GB)")
     ap.add_argument("--queue", choices=("auto", "heap", "bpq"), default="auto")
     ap.add_argument("--gas-only", action="store_true", help="only the paper's gas")
+    ap.add_argument("--no-gas", action="store_true", help="without the paper's gas")
+    ap.add_argument("--phis", default="0.01,0.3", help="packing fractions of the periodic systems")
     args = ap.parse_args(argv)
     if args.repeats < 3:
         ap.error("--repeats must be at least 3 (the figures are medians)")
+    if args.gas_only and args.no_gas:
+        ap.error("--gas-only and --no-gas exclude each other")
+    try:
+        phis = [float(p) for p in args.phis.split(",")]
+    except ValueError:
+        ap.error(f"--phis: comma-separated packing fractions, got {args.phis!r}")
+    if not all(0.0 < p < 0.9 for p in phis):
+        ap.error(f"--phis: packing fractions between 0 and 0.9, got {args.phis!r}")
     if args.queue != "auto":  # every run of this process gets that queue
         eventqueue.BPQ_MIN_N = 0 if args.queue == "bpq" else 1 << 62
 
@@ -112,11 +124,14 @@ def main(argv=None):
     rows = []
     systems = [
         (f"periodic phi={phi}", n, lambda n=n, phi=phi: lattice(n, phi))
-        for phi in (0.01, 0.3)
+        for phi in phis
         for n in ([] if args.gas_only else sizes)
     ]
-    systems.append(("seed gas, walls", 1000, lambda: lattice(1000, 0, boundary="walls", r=0.001)))
-    systems.append(("seed gas, periodic", 1000, lambda: lattice(1000, 0, r=0.001)))
+    if not args.no_gas:
+        systems.append(
+            ("seed gas, walls", 1000, lambda: lattice(1000, 0, boundary="walls", r=0.001))
+        )
+        systems.append(("seed gas, periodic", 1000, lambda: lattice(1000, 0, r=0.001)))
     print(
         f"{'system':<20} {'N':>8} {'collisions/s':>13} {'coll/CPU s':>13} {'cost vs 1e4':>11} "
         f"{'events/coll':>11} {'bytes/disk':>10} {'load 1m':>7} {'cells':>11} {'queue':>5}"
