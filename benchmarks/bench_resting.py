@@ -12,8 +12,10 @@ runs.
 Crater (``--crater``): the impact run of one member of the pipeline's gravity crater
 (``config/config.yaml`` ``gravity_crater``: 2000 disks, W = 150 r, R = 4 r, bed k from seed
 ``member_seed(7000, k)``, the scene's defaults otherwise), timed alone: the bed is settled
-(or read from ``--bed-cache``) and the projectile placed before the clock starts.  Prints
-the CPU time (median of ``--repeats``) and the events by kind.
+(or read from ``--bed-cache``) and the projectile placed before the clock starts.  A cached
+bed is read by its path, whatever code made it (its file records which), so that engines
+timed before and after a change run on the same beds.  Prints the CPU time (median of
+``--repeats``) and the events by kind.
 
     python benchmarks/bench_resting.py [--sizes 200,1000,4000] [--repeats 3]
     python benchmarks/bench_resting.py --crater --members 0,1,2 --energies 100,10000
@@ -31,6 +33,7 @@ import numpy as np
 from engine import make_state, run
 from engine.cells import first_overlap
 from engine.packing import get_settled_bed, settle
+from engine.packing.settle import load_settled_bed
 from engine.scenes.gravity_crater import bed_request, place_projectile
 from engine.scenes.registry import resolve
 
@@ -82,7 +85,12 @@ def crater_member(member, energy, bed_cache, repeats):
     p = resolve("gravity_crater", dict(CRATER, member=member, energy=energy, bed_cache=bed_cache))
     n, seed, opts = bed_request(p)
     spec = settle.settle_spec(n, seed, **opts)
-    bed = get_settled_bed(n, seed, root=bed_cache, **opts)
+    path = spec.path(bed_cache)
+    bed = (
+        load_settled_bed(path)
+        if path.exists()
+        else get_settled_bed(n, seed, root=bed_cache, **opts)
+    )
     st = place_projectile(bed, p, spec)[0]
     cpu, wall = [], []
     for _ in range(max(3, repeats)):
@@ -96,15 +104,16 @@ def crater_member(member, energy, bed_cache, repeats):
 
 def crater_table(args):
     print(
-        "| member | E / (m g r) | CPU s | wall s | events | pairs | walls | crossings | "
-        "stale | rests | wakes | stop |"
+        "| member | E / (m g r) | CPU s | wall s | events | µs/event (CPU) | pairs | walls | "
+        "crossings | stale | rests | wakes | stop |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for k in (int(s) for s in args.members.split(",")):
         for e in (float(s) for s in args.energies.split(",")):
             cpu, wall, r = crater_member(k, e, args.bed_cache, args.repeats)
             print(
-                f"| {k} | {e:g} | {cpu:.2f} | {wall:.2f} | {r.events} | {r.pp_collisions} | "
+                f"| {k} | {e:g} | {cpu:.2f} | {wall:.2f} | {r.events} | "
+                f"{1e6 * cpu / r.events:.2f} | {r.pp_collisions} | "
                 f"{r.wall_collisions} | {r.cell_crossings} | {r.stale_events} | "
                 f"{r.rest_events} | {r.wake_events} | {r.stop_reason} |"
             )

@@ -89,15 +89,25 @@ def _pair_at(i, j, t, sx, sy, best, g, D, K, RS):
     it comes before ``best``; else inf.
 
     Last partners: a pair touching and approaching by round-off (prediction 0) that
-    collided with each other last is skipped (module docstring)."""
-    if RS is not None:
-        # indices as int64 at every call of a compiled function: int32 and int64 arguments
-        # would compile it twice
-        return _pair_at_gravity(np.int64(i), np.int64(j), t, sx, sy, best, g, D, K, RS)
+    collided with each other last is skipped (module docstring).
+
+    Under gravity g (``RS`` not None) j is on its parabola at t; two falling disks move on a
+    straight line relative to each other (gravity cancels), here inline; a pair with a
+    resting disk is :func:`_pair_at_resting`, a call, so that the loop without gravity
+    never carries it.
+    """
     dtj = t - D[j, TREF]
     dx = D[j, X] + D[j, VX] * dtj + sx - D[i, X]
-    dy = D[j, Y] + D[j, VY] * dtj + sy - D[i, Y]
-    dvy = D[j, VY] - D[i, VY]
+    if RS is None:
+        dy = D[j, Y] + D[j, VY] * dtj + sy - D[i, Y]
+        dvy = D[j, VY] - D[i, VY]
+    else:
+        if RS[i, REST] or RS[j, REST]:
+            # indices as int64 at every call of a compiled function: int32 and int64
+            # arguments would compile it twice
+            return _pair_at_resting(np.int64(i), np.int64(j), t, dtj, dx, sy, best, g, D, RS)
+        dy = D[j, Y] + (D[j, VY] - 0.5 * g * dtj) * dtj + sy - D[i, Y]
+        dvy = (D[j, VY] - g * dtj) - D[i, VY]
     dt = pair_time(dx, dy, D[j, VX] - D[i, VX], dvy, D[i, R] + D[j, R], best - t)
     if dt == 0.0 and K[i, LASTP] == j and K[j, LASTP] == i:
         return INF
@@ -105,12 +115,10 @@ def _pair_at(i, j, t, sx, sy, best, g, D, K, RS):
 
 
 @njit(cache=True, error_model="numpy")
-def _pair_at_gravity(i, j, t, sx, sy, best, g, D, K, RS):
-    """:func:`_pair_at` under gravity g: j's position and velocity at t on its parabola, a
-    resting disk fixed.  A call of its own, so that the loop without gravity, which inlines
-    :func:`_pair_at`, never carries this code."""
-    dtj = t - D[j, TREF]
-    dx = D[j, X] + D[j, VX] * dtj + sx - D[i, X]
+def _pair_at_resting(i, j, t, dtj, dx, sy, best, g, D, RS):
+    """:func:`_pair_at` under gravity g for a pair with a resting disk (fixed; it feels no
+    gravity): none if both rest, else the quartic of :func:`pair_time_accel`.  ``dtj`` and
+    ``dx`` as :func:`_pair_at` computed them."""
     if RS[j, REST]:
         if RS[i, REST]:
             return INF
@@ -118,17 +126,10 @@ def _pair_at_gravity(i, j, t, sx, sy, best, g, D, K, RS):
         # so the last-partner rule does not hold)
         dy = D[j, Y] + sy - D[i, Y]
         return t + pair_time_accel(dx, dy, -D[i, VX], -D[i, VY], g, D[i, R] + D[j, R], best - t)
-    # j on its parabola at the common time t (i is there already)
+    # i fixed, j on its parabola at the common time t
     dy = D[j, Y] + (D[j, VY] - 0.5 * g * dtj) * dtj + sy - D[i, Y]
-    if RS[i, REST]:
-        dvy = D[j, VY] - g * dtj
-        return t + pair_time_accel(dx, dy, D[j, VX], dvy, -g, D[i, R] + D[j, R], best - t)
-    # both falling: the relative motion is a straight line, gravity cancels in it
-    dvy = (D[j, VY] - g * dtj) - D[i, VY]
-    dt = pair_time(dx, dy, D[j, VX] - D[i, VX], dvy, D[i, R] + D[j, R], best - t)
-    if dt == 0.0 and K[i, LASTP] == j and K[j, LASTP] == i:
-        return INF
-    return t + dt
+    dvy = D[j, VY] - g * dtj
+    return t + pair_time_accel(dx, dy, D[j, VX], dvy, -g, D[i, R] + D[j, R], best - t)
 
 
 @njit(cache=True, inline="always")
