@@ -389,9 +389,8 @@ def test_a_point_left_out_of_the_grid_is_named_and_not_fitted():
         a = (radii[:, None, None] * E[None, :, None] ** b) * spread[None, None, :]
         data[m] = (dims, a)
     data["events"] = (dims, np.full((2, 4, 5), 1000.0))
-    track = ("radius_ratio", "energy", "member")
-    data["track_complete"] = (track, np.zeros((2, 4, 5)))
-    data["track_time"] = (track + ("track",), np.zeros((2, 4, 5, 3)))
+    data["track_complete"] = (dims, np.zeros((2, 4, 5)))
+    data["track_time"] = (dims + ("track",), np.zeros((2, 4, 5, 3)))
     ds = xr.Dataset(data, coords={"radius_ratio": radii, "energy": E})
     ds.attrs["merge_dims"] = "energy,radius_ratio,member"
     full = add_fits(ds.copy(deep=True))
